@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(ihu_society VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers, each depending only on those above it:
+#   idl/          wire and file schemas (generated C++)
+#   evolver_node/esp   ESP core: no DDS, no Bullet, no robot words
+#   society/      plain messages, robot description, networks, tick protocol, in-process bus
+#   tasks/        fitness functions from bridge measurements (no Bullet)
+#   dds/          Fast DDS transport: the only place generated DDS types are touched
+#   physics_node/ Bullet bridge;  ihu_node/  one IHU;  evolver_node/  ESP driver + composer
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(IhuHelpers)
+
+find_package(PkgConfig REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Protobuf REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+include(CTest)
+
+add_subdirectory(idl)
+add_subdirectory(evolver_node/esp)
+add_subdirectory(society)
+add_subdirectory(tasks)
+add_subdirectory(bridge)
+add_subdirectory(dds)
+add_subdirectory(physics_node)
+add_subdirectory(ihu_node)
+add_subdirectory(evolver_node)
+add_subdirectory(bench)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

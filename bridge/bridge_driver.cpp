@@ -1,0 +1,229 @@
+#include "bridge/bridge_driver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "society/quantisation.hpp"
+
+namespace ihu {
+
+uint64_t fnv1a(uint64_t hash, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    hash = (hash ^ bytes[i]) * 1099511628211ull;
+  }
+  return hash;
+}
+
+// Robot-agnostic measurements every episode reports, whatever the task.
+struct BridgeDriver::Odometry {
+  double distance_m = 0;       // path length of the base in the ground plane
+  double start_x = 0, start_y = 0, start_yaw = 0;
+  double last_x = 0, last_y = 0;
+  double forward_m = 0;        // travelled along the initial heading
+  double final_height_m = 0;
+  double contact_ticks = 0;    // ticks in which the robot touched an obstacle
+  double movements = 0;        // step commands sent to actuators
+  bool first = true;
+};
+
+BridgeDriver::BridgeDriver(uint32_t society, Wiring wiring, std::string host, Bridge& bridge)
+    : society_(society), wiring_(wiring), host_(std::move(host)), bridge_(bridge),
+      n_(bridge.devices().size()), up_(n_, 0), ready_for_(n_, 0), outputs_(n_, 0.0),
+      have_output_(n_, 0), previous_(n_, 0.0), commands_(n_, 0),
+      odometry_(std::make_unique<Odometry>()) {}
+
+BridgeDriver::~BridgeDriver() = default;
+
+EndpointSpec BridgeDriver::endpoint_spec() const {
+  EndpointSpec spec;
+  spec.name = "bridge:" + bridge_.robot_name();
+  spec.society = society_;
+  spec.hears = {Topic::kReady, Topic::kEpisodeStart, Topic::kOutput};
+  spec.says = {Topic::kManifest, Topic::kFrame, Topic::kEpisodeResult};
+  return spec;
+}
+
+void BridgeDriver::attach(Endpoint* endpoint) {
+  endpoint_ = endpoint;
+  announce();
+}
+
+void BridgeDriver::announce() {
+  Manifest m;
+  m.society = society_;
+  m.robot = bridge_.robot_name();
+  m.wiring = wiring_;
+  m.host = host_;
+  m.complete = complete_;
+  m.devices = bridge_.devices();
+  endpoint_->send(m);
+}
+
+void BridgeDriver::on_message(const Message& message) {
+  if (society_of(message) != society_) {
+    ++ignored_;
+    return;
+  }
+  if (const auto* r = std::get_if<IhuReady>(&message)) {
+    on_ready(*r);
+  } else if (const auto* s = std::get_if<EpisodeStart>(&message)) {
+    on_start(*s);
+  } else if (const auto* o = std::get_if<IhuOutput>(&message)) {
+    on_output(*o);
+  }
+}
+
+void BridgeDriver::on_ready(const IhuReady& r) {
+  if (r.device >= n_) {
+    ++ignored_;
+    return;
+  }
+  if (r.evaluation == 0) {
+    up_[r.device] = 1;
+    if (!complete_ && std::all_of(up_.begin(), up_.end(), [](char c) { return c != 0; })) {
+      complete_ = true;
+      announce();
+    }
+    return;
+  }
+  ready_for_[r.device] = r.evaluation;
+  try_begin();
+}
+
+void BridgeDriver::on_start(const EpisodeStart& s) {
+  if (start_ && s.evaluation == start_->evaluation) {
+    // a repeated request: answer again if the episode is over, else keep running it
+    if (!running_ && result_.evaluation == s.evaluation) endpoint_->send(result_);
+    return;
+  }
+  if (running_) {
+    ++ignored_;  // one episode at a time; the evolver only sends to an idle society
+    return;
+  }
+  start_ = s;
+  try_begin();
+}
+
+void BridgeDriver::try_begin() {
+  if (running_ || !start_ || result_.evaluation == start_->evaluation) return;
+  const uint64_t e = start_->evaluation;
+  if (!std::all_of(ready_for_.begin(), ready_for_.end(), [e](uint64_t r) { return r == e; })) {
+    return;
+  }
+  result_ = EpisodeResult{};
+  result_.society = society_;
+  result_.evaluation = e;
+  result_.trajectory_digest = kFnvOffset;
+  try {
+    task_ = tasks::make_task(start_->task, bridge_.devices());
+    bridge_.begin_episode(*start_);
+  } catch (const std::exception& error) {
+    finish(false, error.what());
+    return;
+  }
+  *odometry_ = Odometry{};
+  running_ = true;
+  tick_ = 0;
+  std::fill(previous_.begin(), previous_.end(), 0.0);
+  std::fill(have_output_.begin(), have_output_.end(), 0);
+  output_count_ = 0;
+  result_.trajectory.reserve(4 * static_cast<std::size_t>(start_->ticks));
+  send_frame();
+}
+
+void BridgeDriver::send_frame() {
+  SensorFrame f;
+  f.society = society_;
+  f.evaluation = start_->evaluation;
+  f.tick = tick_;
+  bridge_.read_devices(raw_);
+  f.sensors = raw_;
+  if (wiring_ == Wiring::kRelay) f.outputs = previous_;
+  endpoint_->send(f);
+}
+
+void BridgeDriver::on_output(const IhuOutput& o) {
+  if (!running_ || o.evaluation != start_->evaluation || o.tick != tick_ || o.device >= n_ ||
+      have_output_[o.device]) {
+    ++ignored_;
+    return;
+  }
+  have_output_[o.device] = 1;
+  outputs_[o.device] = o.value;
+  if (++output_count_ < n_) return;
+
+  // every IHU has spoken: actuate and advance one control period
+  const auto& devices = bridge_.devices();
+  for (std::size_t i = 0; i < n_; ++i) {
+    commands_[i] = devices[i].kind == DeviceKind::kActuator
+                       ? static_cast<int>(command_of_level(outputs_[i]))
+                       : 0;
+  }
+  bridge_.advance(commands_, record_);
+  record_.tick = tick_;
+  task_->on_tick(record_);
+
+  Odometry& od = *odometry_;
+  if (od.first) {
+    od.first = false;
+    od.start_x = od.last_x = record_.x_m;
+    od.start_y = od.last_y = record_.y_m;
+    od.start_yaw = record_.yaw_rad;
+  }
+  od.distance_m += std::hypot(record_.x_m - od.last_x, record_.y_m - od.last_y);
+  od.last_x = record_.x_m;
+  od.last_y = record_.y_m;
+  od.forward_m = (record_.x_m - od.start_x) * std::cos(od.start_yaw) +
+                 (record_.y_m - od.start_y) * std::sin(od.start_yaw);
+  od.final_height_m = record_.z_m;
+  od.contact_ticks += record_.touched_obstacle ? 1 : 0;
+  for (std::size_t i = 0; i < n_; ++i) od.movements += commands_[i] != 0 ? 1 : 0;
+
+  const double pose[6] = {record_.x_m, record_.y_m, record_.z_m,
+                          record_.roll_rad, record_.pitch_rad, record_.yaw_rad};
+  uint64_t& digest = result_.trajectory_digest;
+  digest = fnv1a(digest, pose, sizeof pose);
+  digest = fnv1a(digest, record_.devices.data(), record_.devices.size() * sizeof(double));
+  result_.trajectory.insert(result_.trajectory.end(),
+                            {record_.x_m, record_.y_m, record_.z_m, record_.yaw_rad});
+
+  previous_.swap(outputs_);
+  std::fill(have_output_.begin(), have_output_.end(), 0);
+  output_count_ = 0;
+  ++tick_;
+  if (tick_ >= start_->ticks) {
+    finish(true, "");
+  } else {
+    send_frame();
+  }
+}
+
+void BridgeDriver::finish(bool ok, const std::string& error) {
+  running_ = false;
+  ++episodes_;
+  result_.ok = ok;
+  result_.error = error;
+  result_.ticks = tick_;
+  result_.ignored_samples = ignored_;
+  if (ok) {
+    const tasks::TaskOutcome outcome = task_->finish();
+    const Odometry& od = *odometry_;
+    result_.fitness = outcome.fitness;
+    result_.measurements = {
+        {"distance_m", od.distance_m},
+        {"forward_m", od.forward_m},
+        {"displacement_m", std::hypot(od.last_x - od.start_x, od.last_y - od.start_y)},
+        {"final_height_m", od.final_height_m},
+        {"obstacle_contact_ticks", od.contact_ticks},
+        {"movements", od.movements},
+        {"time_s", record_.time_s},
+    };
+    result_.measurements.insert(result_.measurements.end(), outcome.measurements.begin(),
+                                outcome.measurements.end());
+  }
+  endpoint_->send(result_);
+}
+
+}  // namespace ihu

@@ -1,0 +1,79 @@
+#pragma once
+// The bridge side of the tick protocol, for any Bridge (physics or a real robot). It
+// announces the robot (manifest), waits until every IHU is up, and for each episode:
+//   wait for EpisodeStart(E) and IhuReady(E) from every IHU;
+//   for t = 0 .. ticks-1: send SensorFrame(t) (relay: with o(t-1)); wait IhuOutput(t) from
+//   every IHU; turn actuator outputs into commands; advance the bridge one control period;
+//   then send EpisodeResult(E) with the task's fitness and the episode's measurements.
+// Samples of another society, evaluation or tick are dropped and counted (ignored_samples).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "society/bridge.hpp"
+#include "society/transport.hpp"
+#include "tasks/task.hpp"
+
+namespace ihu {
+
+class BridgeDriver {
+ public:
+  BridgeDriver(uint32_t society, Wiring wiring, std::string host, Bridge& bridge);
+  ~BridgeDriver();
+
+  EndpointSpec endpoint_spec() const;
+  // Attaches the endpoint and announces the robot.
+  void attach(Endpoint* endpoint);
+  void on_message(const Message& message);
+
+  bool complete() const { return complete_; }
+  uint64_t ignored_samples() const { return ignored_; }
+  uint64_t episodes() const { return episodes_; }
+
+ private:
+  void on_ready(const IhuReady& r);
+  void on_start(const EpisodeStart& s);
+  void on_output(const IhuOutput& o);
+  void announce();
+  void try_begin();
+  void send_frame();
+  void finish(bool ok, const std::string& error);
+
+  uint32_t society_;
+  Wiring wiring_;
+  std::string host_;
+  Bridge& bridge_;
+  Endpoint* endpoint_ = nullptr;
+  std::size_t n_;
+
+  std::vector<char> up_;                  // announced itself (evaluation 0)
+  bool complete_ = false;
+  std::vector<uint64_t> ready_for_;       // last evaluation each IHU holds a chromosome for
+
+  std::optional<EpisodeStart> start_;     // the episode waiting or running
+  bool running_ = false;
+  uint32_t tick_ = 0;
+  std::unique_ptr<tasks::Task> task_;
+  std::vector<double> outputs_;           // o(tick_) as it arrives
+  std::vector<char> have_output_;
+  std::size_t output_count_ = 0;
+  std::vector<double> previous_;          // o(tick_-1)
+  std::vector<double> raw_;
+  std::vector<int> commands_;
+  TickRecord record_;
+  EpisodeResult result_;                  // being built / last sent
+  struct Odometry;
+  std::unique_ptr<Odometry> odometry_;
+
+  uint64_t ignored_ = 0;
+  uint64_t episodes_ = 0;
+};
+
+// FNV-1a over raw bytes; the trajectory digest of a result.
+uint64_t fnv1a(uint64_t hash, const void* data, std::size_t size);
+inline constexpr uint64_t kFnvOffset = 1469598103934665603ull;
+
+}  // namespace ihu

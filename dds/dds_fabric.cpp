@@ -1,0 +1,304 @@
+#include "dds/dds_fabric.hpp"
+
+#include <array>
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds/serial_executor.hpp"
+#include "dds/translate.hpp"
+#include "societyPubSubTypes.h"
+
+namespace ihu::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+// Wire type and profile stem of each topic, in Topic order.
+template <Topic T> struct Wire;
+template <> struct Wire<Topic::kManifest> { using Type = ihu_dds::Manifest; using Support = ihu_dds::ManifestPubSubType; static constexpr const char* kProfile = "manifest"; };
+template <> struct Wire<Topic::kFrame> { using Type = ihu_dds::SensorFrame; using Support = ihu_dds::SensorFramePubSubType; static constexpr const char* kProfile = "frame"; };
+template <> struct Wire<Topic::kOutput> { using Type = ihu_dds::IhuOutput; using Support = ihu_dds::IhuOutputPubSubType; static constexpr const char* kProfile = "output"; };
+template <> struct Wire<Topic::kChromosome> { using Type = ihu_dds::ChromosomePush; using Support = ihu_dds::ChromosomePushPubSubType; static constexpr const char* kProfile = "chromosome"; };
+template <> struct Wire<Topic::kReady> { using Type = ihu_dds::IhuReady; using Support = ihu_dds::IhuReadyPubSubType; static constexpr const char* kProfile = "ready"; };
+template <> struct Wire<Topic::kEpisodeStart> { using Type = ihu_dds::EpisodeStart; using Support = ihu_dds::EpisodeStartPubSubType; static constexpr const char* kProfile = "episode_start"; };
+template <> struct Wire<Topic::kEpisodeResult> { using Type = ihu_dds::EpisodeResult; using Support = ihu_dds::EpisodeResultPubSubType; static constexpr const char* kProfile = "episode_result"; };
+
+template <typename F>
+void for_each_topic(F&& f) {
+  f(std::integral_constant<Topic, Topic::kManifest>{});
+  f(std::integral_constant<Topic, Topic::kFrame>{});
+  f(std::integral_constant<Topic, Topic::kOutput>{});
+  f(std::integral_constant<Topic, Topic::kChromosome>{});
+  f(std::integral_constant<Topic, Topic::kReady>{});
+  f(std::integral_constant<Topic, Topic::kEpisodeStart>{});
+  f(std::integral_constant<Topic, Topic::kEpisodeResult>{});
+}
+
+// Calls f(integral_constant<Topic, t>) for the runtime topic t.
+template <typename F>
+void with_topic(Topic t, F&& f) {
+  for_each_topic([&](auto c) {
+    if (decltype(c)::value == t) f(c);
+  });
+}
+
+std::string partition_of(Topic t, uint32_t society) {
+  return t == Topic::kManifest ? "ihu_announce" : "ihu_s" + std::to_string(society);
+}
+
+}  // namespace
+
+std::filesystem::path default_profiles_file() {
+  if (const char* env = std::getenv("IHU_DDS_PROFILES")) return env;
+  return std::filesystem::path(IHU_SOURCE_DIR) / "dds" / "ihu_profiles.xml";
+}
+
+int default_domain() {
+  if (const char* env = std::getenv("IHU_DOMAIN")) return std::atoi(env);
+  return 0;
+}
+
+struct DdsFabric::Impl {
+  fdds::DomainParticipant* participant = nullptr;
+  std::array<fdds::Topic*, kTopicCount> topics{};
+  SerialExecutor executor;
+  std::atomic<uint64_t> next_id{1};
+  std::mutex entities;  // creation / deletion of DDS entities
+
+  fdds::Topic* topic(Topic t) {
+    std::lock_guard<std::mutex> lock(entities);
+    auto& slot = topics[static_cast<std::size_t>(t)];
+    if (slot == nullptr) {
+      with_topic(t, [&](auto c) {
+        using W = Wire<decltype(c)::value>;
+        fdds::TypeSupport type(new typename W::Support());
+        type.register_type(participant);
+        slot = participant->create_topic(topic_name(t), type.get_type_name(),
+                                         fdds::TOPIC_QOS_DEFAULT);
+      });
+      if (slot == nullptr) throw std::runtime_error(std::string("cannot create topic ") + topic_name(t));
+    }
+    return slot;
+  }
+};
+
+namespace {
+
+// An endpoint's receiver, and what arrived before start(); touched only in executor tasks.
+struct Inbox {
+  Receiver receiver;
+  bool started = false;
+  std::vector<std::shared_ptr<Message>> held;
+
+  void deliver(const std::shared_ptr<Message>& m) {
+    if (started) {
+      receiver(*m);
+    } else {
+      held.push_back(m);
+    }
+  }
+};
+
+class Listener : public fdds::DataReaderListener {
+ public:
+  Listener(Topic topic, SerialExecutor& executor, uint64_t id, std::shared_ptr<Inbox> inbox)
+      : topic_(topic), executor_(executor), id_(id), inbox_(std::move(inbox)) {}
+
+  void on_data_available(fdds::DataReader* reader) override {
+    with_topic(topic_, [&](auto c) {
+      using W = Wire<decltype(c)::value>;
+      typename W::Type sample;
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        auto message = std::make_shared<Message>(from_dds(sample));
+        executor_.run(id_, [inbox = inbox_, message] { inbox->deliver(message); });
+      }
+    });
+  }
+
+ private:
+  Topic topic_;
+  SerialExecutor& executor_;
+  uint64_t id_;
+  std::shared_ptr<Inbox> inbox_;
+};
+
+class DdsEndpoint : public Endpoint {
+ public:
+  DdsEndpoint(DdsFabric::Impl& fabric, const EndpointSpec& spec, Receiver receiver)
+      : fabric_(fabric), spec_(spec), id_(fabric.next_id++),
+        inbox_(std::make_shared<Inbox>()) {
+    inbox_->receiver = std::move(receiver);
+    for (Topic t : spec.says) {
+      fdds::Publisher* pub = publisher(partition_of(t, spec.society));
+      fdds::DataWriterQos qos;
+      const std::string profile = std::string("ihu_") + profile_stem(t) + "_writer";
+      if (pub->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("DDS profile " + profile + " missing");
+      }
+      writers_[static_cast<std::size_t>(t)] = pub->create_datawriter(fabric_.topic(t), qos);
+      if (!writers_[static_cast<std::size_t>(t)]) throw std::runtime_error("cannot create writer " + profile);
+    }
+    for (Topic t : spec.hears) {
+      fdds::Subscriber* sub = subscriber(partition_of(t, spec.society));
+      fdds::DataReaderQos qos;
+      const std::string profile = std::string("ihu_") + profile_stem(t) + "_reader";
+      if (sub->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+        throw std::runtime_error("DDS profile " + profile + " missing");
+      }
+      auto& l = listeners_[static_cast<std::size_t>(t)];
+      l = std::make_unique<Listener>(t, fabric_.executor, id_, inbox_);
+      readers_[static_cast<std::size_t>(t)] =
+          sub->create_datareader(fabric_.topic(t), qos, l.get(), fdds::StatusMask::data_available());
+      if (!readers_[static_cast<std::size_t>(t)]) throw std::runtime_error("cannot create reader " + profile);
+    }
+  }
+
+  ~DdsEndpoint() override {
+    fabric_.executor.close(id_);
+    std::lock_guard<std::mutex> lock(fabric_.entities);
+    for (auto& [partition, sub] : subscribers_) {
+      for (auto*& r : readers_) {
+        if (r && r->get_subscriber() == sub) {
+          r->set_listener(nullptr);
+          sub->delete_datareader(r);
+          r = nullptr;
+        }
+      }
+      fabric_.participant->delete_subscriber(sub);
+    }
+    for (auto& [partition, pub] : publishers_) {
+      for (auto*& w : writers_) {
+        if (w && w->get_publisher() == pub) {
+          pub->delete_datawriter(w);
+          w = nullptr;
+        }
+      }
+      fabric_.participant->delete_publisher(pub);
+    }
+  }
+
+  void send(const Message& message) override {
+    const Topic t = topic_of(message);
+    fdds::DataWriter* w = writers_[static_cast<std::size_t>(t)];
+    if (w == nullptr) return;  // not a topic this endpoint says
+    std::visit(
+        [w](const auto& m) {
+          auto wire = to_dds(m);
+          w->write(&wire);
+        },
+        message);
+  }
+
+  void start() override {
+    fabric_.executor.run(id_, [inbox = inbox_] {
+      inbox->started = true;
+      for (const auto& m : inbox->held) inbox->receiver(*m);
+      inbox->held.clear();
+    });
+  }
+
+  void post(std::function<void()> task) override { fabric_.executor.run(id_, std::move(task)); }
+
+  int matched_readers(Topic topic) const override {
+    fdds::DataWriter* w = writers_[static_cast<std::size_t>(topic)];
+    if (w == nullptr) return 0;
+    fdds::PublicationMatchedStatus status;
+    w->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+ private:
+  static const char* profile_stem(Topic t) {
+    const char* stem = "";
+    with_topic(t, [&](auto c) { stem = Wire<decltype(c)::value>::kProfile; });
+    return stem;
+  }
+
+  fdds::Publisher* publisher(const std::string& partition) {
+    auto& pub = publishers_[partition];
+    if (pub == nullptr) {
+      fdds::PublisherQos qos = fabric_.participant->get_default_publisher_qos();
+      qos.partition().push_back(partition.c_str());
+      pub = fabric_.participant->create_publisher(qos);
+    }
+    return pub;
+  }
+
+  fdds::Subscriber* subscriber(const std::string& partition) {
+    auto& sub = subscribers_[partition];
+    if (sub == nullptr) {
+      fdds::SubscriberQos qos = fabric_.participant->get_default_subscriber_qos();
+      qos.partition().push_back(partition.c_str());
+      sub = fabric_.participant->create_subscriber(qos);
+    }
+    return sub;
+  }
+
+  DdsFabric::Impl& fabric_;
+  EndpointSpec spec_;
+  uint64_t id_;
+  std::shared_ptr<Inbox> inbox_;
+  std::map<std::string, fdds::Publisher*> publishers_;
+  std::map<std::string, fdds::Subscriber*> subscribers_;
+  std::array<fdds::DataWriter*, kTopicCount> writers_{};
+  std::array<fdds::DataReader*, kTopicCount> readers_{};
+  std::array<std::unique_ptr<Listener>, kTopicCount> listeners_{};
+};
+
+}  // namespace
+
+DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const auto file = options.profiles.empty() ? default_profiles_file() : options.profiles;
+  if (factory->load_XML_profiles_file(file.string()) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(file.string() + ": Fast DDS cannot load this XML profile file");
+  }
+  std::string profile = options.participant_profile;
+  if (profile.empty()) {
+    const char* env = std::getenv("IHU_DDS_PARTICIPANT");
+    profile = env ? env : "ihu_participant";
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(file.string() + ": participant profile '" + profile + "' missing");
+  }
+  qos.name(options.name);
+  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  if (impl_->participant == nullptr) {
+    throw std::runtime_error("cannot create a DDS participant on domain " +
+                             std::to_string(options.domain));
+  }
+}
+
+DdsFabric::~DdsFabric() {
+  impl_->participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+}
+
+std::unique_ptr<Endpoint> DdsFabric::open(const EndpointSpec& spec, Receiver receiver) {
+  return std::make_unique<DdsEndpoint>(*impl_, spec, std::move(receiver));
+}
+
+bool DdsFabric::spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  return impl_->executor.wait_until(done, timeout);
+}
+
+}  // namespace ihu::dds

@@ -1,0 +1,41 @@
+#pragma once
+// The society over Fast DDS: one DomainParticipant per process, one topic per message kind,
+// tick-path topics partitioned per society ("ihu_s<K>"), the manifest shared by all
+// ("ihu_announce"). QoS comes from the XML profiles (dds/ihu_profiles.xml). Every receiver of
+// the process runs on one SerialExecutor, in the listener thread that delivered the sample.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "society/transport.hpp"
+
+namespace ihu::dds {
+
+struct DdsOptions {
+  int domain = 0;
+  std::filesystem::path profiles;          // XML file; empty: default_profiles_file()
+  std::string participant_profile;         // empty: $IHU_DDS_PARTICIPANT or "ihu_participant"
+  std::string name = "ihu";                // participant name, for tools
+};
+
+// $IHU_DDS_PROFILES, else dds/ihu_profiles.xml of the source tree.
+std::filesystem::path default_profiles_file();
+// $IHU_DOMAIN, else 0.
+int default_domain();
+
+class DdsFabric : public Fabric {
+ public:
+  // Throws std::runtime_error naming what failed (profile file, participant).
+  explicit DdsFabric(const DdsOptions& options);
+  ~DdsFabric() override;
+  std::unique_ptr<Endpoint> open(const EndpointSpec& spec, Receiver receiver) override;
+  bool spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) override;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ihu::dds

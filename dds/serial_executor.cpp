@@ -1,0 +1,65 @@
+#include "dds/serial_executor.hpp"
+
+namespace ihu::dds {
+
+void SerialExecutor::run(uint64_t id, std::function<void()> task) {
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (closed_.count(id)) return;
+    queue_.push_back(Item{id, std::move(task)});
+    if (draining_) return;  // the draining thread (maybe this one, re-entrantly) will run it
+    draining_ = true;
+  }
+  for (;;) {
+    Item item;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      if (queue_.empty()) {
+        draining_ = false;
+        return;
+      }
+      item = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    {
+      std::lock_guard<std::mutex> running(run_mutex_);
+      item.task();
+    }
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      ++completed_;
+    }
+    progressed_.notify_all();
+  }
+}
+
+void SerialExecutor::close(uint64_t id) {
+  std::lock_guard<std::mutex> running(run_mutex_);
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  closed_.insert(id);
+  std::erase_if(queue_, [id](const Item& i) { return i.id == id; });
+}
+
+bool SerialExecutor::wait_until(const std::function<bool()>& done,
+                                std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    uint64_t seen;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      seen = completed_;
+    }
+    {
+      std::lock_guard<std::mutex> running(run_mutex_);
+      if (done()) return true;
+    }
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    if (!progressed_.wait_until(lock, deadline, [&] { return completed_ != seen; })) {
+      lock.unlock();
+      std::lock_guard<std::mutex> running(run_mutex_);
+      return done();
+    }
+  }
+}
+
+}  // namespace ihu::dds

@@ -1,0 +1,163 @@
+#include "evolver_node/commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "dds/dds_fabric.hpp"
+#include "evolver_node/champion.hpp"
+#include "evolver_node/composer.hpp"
+#include "evolver_node/evolution.hpp"
+#include "evolver_node/experiment.hpp"
+#include "society/input_error.hpp"
+#include "society/text_proto.hpp"
+
+namespace ihu::evolver {
+namespace {
+
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// "x,y,yaw" -> three finite numbers, or InputError naming the flag.
+void parse_start(const std::string& text, EpisodeStart& episode) {
+  double v[3];
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3 ||
+      !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+    throw InputError("command line", "--start", "must be x,y,yaw in metres and radians", text);
+  }
+  episode.place = true;
+  episode.x_m = v[0];
+  episode.y_m = v[1];
+  episode.yaw_rad = v[2];
+}
+
+// Farm options for a robot, with deadlines scaled to the episode.
+FarmOptions farm_options(const std::string& robot) {
+  FarmOptions o;
+  o.robot = robot;
+  return o;
+}
+
+std::string json_result(const EpisodeResult& r, const std::string& robot, const std::string& mode,
+                        const EpisodeStart& e) {
+  std::ostringstream j;
+  j << "{\"robot\":\"" << robot << "\",\"mode\":\"" << mode << "\",\"seed\":" << e.seed
+    << ",\"pose\":\"" << e.pose << "\"";
+  if (e.place) {
+    j << ",\"start\":{\"x_m\":" << exact(e.x_m) << ",\"y_m\":" << exact(e.y_m)
+      << ",\"yaw_rad\":" << exact(e.yaw_rad) << "}";
+  }
+  j << ",\"ticks\":" << r.ticks << ",\"fitness\":" << exact(r.fitness) << ",\"trajectory_digest\":\""
+    << std::hex << r.trajectory_digest << std::dec << "\",\"ignored_samples\":" << r.ignored_samples
+    << ",\"measurements\":{";
+  for (std::size_t i = 0; i < r.measurements.size(); ++i) {
+    j << (i ? "," : "") << "\"" << r.measurements[i].name << "\":" << exact(r.measurements[i].value);
+  }
+  j << "}}";
+  return j.str();
+}
+
+}  // namespace
+
+int run_evolve(const EvolveOptions& options, std::ostream& out) {
+  const auto robots_root = default_robots_root();
+  schema::Experiment experiment = load_experiment(options.config, robots_root);
+  if (options.seed) experiment.set_seed(*options.seed);
+  if (options.generations) {
+    if (*options.generations < 1) {
+      throw InputError("command line", "--generations", "must be at least 1",
+                       std::to_string(*options.generations));
+    }
+    experiment.set_generations(*options.generations);
+  }
+  const RobotDescription robot = load_robot(robots_root, experiment.robot());
+  std::filesystem::create_directories(options.run_dir);
+  write_text_proto(options.run_dir / "experiment.pbtxt", experiment);
+
+  EvolutionOptions evo{options.run_dir, &out};
+  EvolutionSummary summary;
+  if (options.inprocess) {
+    InProcessBus bus;
+    InProcessSociety society(bus, robot, parse_wiring(experiment.wiring(), "wiring"), 0);
+    Farm farm(bus, farm_options(robot.name));
+    farm.wait_for_societies(1);
+    FarmEvaluator evaluator(farm);
+    summary = evolve(experiment, robot, evaluator, evo);
+  } else {
+    dds::DdsFabric fabric({options.domain, {}, {}, "evolver"});
+    Farm farm(fabric, farm_options(robot.name));
+    out << "evolve: waiting for " << options.societies << " societ" << (options.societies == 1 ? "y" : "ies")
+        << " of robot " << robot.name << " on DDS domain " << options.domain << std::endl;
+    farm.wait_for_societies(options.societies);
+    FarmEvaluator evaluator(farm);
+    summary = evolve(experiment, robot, evaluator, evo);
+    out << "evolve: " << farm.counters().dispatched << " evaluations dispatched, "
+        << farm.counters().timeouts << " timed out, " << farm.counters().late_results
+        << " late results dropped" << std::endl;
+  }
+  out << "evolve: done, " << summary.generations << " generations, " << summary.evaluations
+      << " episodes in " << std::fixed << std::setprecision(1) << summary.wall_s << " s; best fitness "
+      << std::setprecision(4) << summary.best_fitness << " (generation " << summary.best_generation + 1
+      << ")" << std::defaultfloat << "\n"
+      << "evolve: champion " << summary.champion_file.string() << "\n"
+      << "evolve: per-generation log " << (options.run_dir / "generations.csv").string() << "\n"
+      << "evolve: plot " << (options.run_dir / "fitness.svg").string() << std::endl;
+  return 0;
+}
+
+int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
+  const LoadedChampion champion = load_champion(options.champion, default_robots_root());
+  schema::Experiment experiment = champion.champion.experiment();
+  if (options.duration_s) {
+    if (!(*options.duration_s > 0)) {
+      throw InputError("command line", "--duration-s", "must be positive", exact(*options.duration_s));
+    }
+    experiment.mutable_task()->set_episode_s(*options.duration_s);
+  }
+  EpisodeStart episode = episode_starts(experiment, champion.robot).front();
+  if (options.seed) episode.seed = *options.seed;
+  if (!options.pose.empty()) {
+    champion.robot.pose(options.pose);  // throws for an unknown pose
+    episode.pose = options.pose;
+    episode.place = false;
+  }
+  if (!options.start.empty()) parse_start(options.start, episode);
+  const EvaluationRequest request = champion_request(champion, episode);
+
+  EpisodeResult result;
+  std::string mode;
+  if (options.inprocess) {
+    const std::string wiring = options.wiring.empty() ? experiment.wiring() : options.wiring;
+    mode = "inprocess-" + wiring;
+    InProcessBus bus;
+    InProcessSociety society(bus, champion.robot, parse_wiring(wiring, "--wiring"), 0);
+    Farm farm(bus, farm_options(champion.robot.name));
+    farm.wait_for_societies(1);
+    result = farm.run({request}).front();
+  } else {
+    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate"});
+    Farm farm(fabric, farm_options(champion.robot.name));
+    farm.wait_for_societies(1);
+    mode = "dds";
+    result = farm.run({request}).front();
+  }
+  if (!options.trajectory_csv.empty()) {
+    std::ostringstream csv;
+    csv << "tick,x_m,y_m,z_m,yaw_rad\n";
+    for (std::size_t i = 0; i + 3 < result.trajectory.size() + 3 && 4 * i < result.trajectory.size(); ++i) {
+      csv << i << "," << exact(result.trajectory[4 * i]) << "," << exact(result.trajectory[4 * i + 1]) << ","
+          << exact(result.trajectory[4 * i + 2]) << "," << exact(result.trajectory[4 * i + 3]) << "\n";
+    }
+    write_file_atomically(options.trajectory_csv, csv.str());
+  }
+  out << json_result(result, champion.robot.name, mode, episode) << std::endl;
+  return 0;
+}
+
+}  // namespace ihu::evolver

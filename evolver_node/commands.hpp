@@ -1,0 +1,37 @@
+#pragma once
+// The evolver's subcommands, callable from main() and from tests.
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace ihu::evolver {
+
+struct EvolveOptions {
+  std::filesystem::path config;
+  std::filesystem::path run_dir;
+  bool inprocess = false;
+  std::size_t societies = 1;        // DDS: societies to wait for before the first generation
+  int domain = 0;
+  std::optional<uint64_t> seed;     // overrides the config's
+  std::optional<int> generations;   // overrides the config's
+};
+
+struct EvaluateOptions {
+  std::filesystem::path champion;
+  bool inprocess = false;
+  std::string wiring;               // in-process wiring; empty: the champion's experiment's
+  int domain = 0;
+  std::optional<uint64_t> seed;
+  std::string start;                // "x,y,yaw" in m, m, rad
+  std::string pose;                 // a named pose of the robot
+  std::optional<double> duration_s;
+  std::filesystem::path trajectory_csv;
+};
+
+// Both return the process exit code; they throw InputError for bad input.
+int run_evolve(const EvolveOptions& options, std::ostream& out);
+int run_evaluate(const EvaluateOptions& options, std::ostream& out);
+
+}  // namespace ihu::evolver

@@ -1,0 +1,32 @@
+#pragma once
+// The in-process composition: the same IHU, bridge and farm code as the DDS processes, on one
+// InProcessBus with no DDS at all. The only place where the evolver side meets Bullet.
+
+#include <memory>
+#include <vector>
+
+#include "bridge/bridge_driver.hpp"
+#include "physics_node/physics_bridge.hpp"
+#include "society/ihu_unit.hpp"
+#include "society/inprocess_bus.hpp"
+
+namespace ihu::evolver {
+
+class InProcessSociety {
+ public:
+  // Composes a bridge and one IhuUnit per device on `bus`, as society `society`.
+  InProcessSociety(InProcessBus& bus, const RobotDescription& robot, Wiring wiring, uint32_t society);
+  ~InProcessSociety();
+
+  const BridgeDriver& driver() const { return *driver_; }
+  const std::vector<std::unique_ptr<IhuUnit>>& units() const { return units_; }
+
+ private:
+  physics::PhysicsBridge bridge_;
+  std::unique_ptr<BridgeDriver> driver_;
+  std::unique_ptr<Endpoint> bridge_endpoint_;
+  std::vector<std::unique_ptr<IhuUnit>> units_;
+  std::vector<std::unique_ptr<Endpoint>> unit_endpoints_;
+};
+
+}  // namespace ihu::evolver

@@ -1,0 +1,116 @@
+#include "evolver_node/evolution.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "evolver_node/champion.hpp"
+#include "evolver_node/experiment.hpp"
+#include "evolver_node/svg_plot.hpp"
+#include "society/text_proto.hpp"
+
+namespace ihu::evolver {
+namespace {
+
+// Shortest text that reads back as the same double.
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void write_plot(const std::filesystem::path& file, const std::string& robot,
+                const std::vector<esp::GenerationStats>& history) {
+  PlotSeries best{"best of generation", "#1f77b4", {}};
+  PlotSeries mean{"mean of generation", "#999999", {}};
+  PlotSeries ever{"best so far", "#d62728", {}};
+  for (const auto& g : history) {
+    best.y.push_back(g.best);
+    mean.y.push_back(g.mean);
+    ever.y.push_back(g.best_ever);
+  }
+  write_file_atomically(file, line_plot_svg("ESP on " + robot, "generation", "fitness", {best, mean, ever}));
+}
+
+}  // namespace
+
+EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescription& robot,
+                        Evaluator& evaluator, const EvolutionOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const NetworkShape shape = network_shape(experiment, robot);
+  const std::vector<EpisodeStart> starts = episode_starts(experiment, robot);
+  esp::Esp esp(esp_params(experiment), shape.inputs, shape.neuron_genes(), experiment.seed());
+
+  std::filesystem::create_directories(options.run_dir);
+  EvolutionSummary summary;
+  summary.champion_file = options.run_dir / "champion.pbtxt";
+  std::ofstream csv(options.run_dir / "generations.csv");
+  csv << "generation,best,mean,best_ever,burst\n";
+  std::ofstream timing(options.run_dir / "timing.csv");
+  timing << "generation,wall_s,evaluations,evaluations_per_s\n";
+  std::ostream& out = *options.progress;
+  out << "evolve: robot " << robot.name << ", seed " << experiment.seed() << ", "
+      << shape.inputs << " networks x " << shape.hidden << " hidden = "
+      << shape.inputs * shape.hidden << " subpopulations of " << esp.params().subpopulation_size
+      << ", " << esp.trials().size() << " trials x " << starts.size() << " episode(s) of "
+      << episode_ticks(experiment) << " ticks per generation" << std::endl;
+
+  const auto t0 = Clock::now();
+  for (int g = 0; g < experiment.generations(); ++g) {
+    const auto tg = Clock::now();
+    // every trial, once per start
+    const auto& trials = esp.trials();
+    std::vector<EvaluationRequest> requests;
+    requests.reserve(trials.size() * starts.size());
+    for (const esp::Team& team : trials) {
+      EvaluationRequest r;
+      r.kind = shape.kind;
+      r.hidden = shape.hidden;
+      for (int net = 0; net < shape.inputs; ++net) r.weights.push_back(esp.network_weights(team, net));
+      for (const EpisodeStart& s : starts) {
+        r.episode = s;
+        requests.push_back(r);
+      }
+    }
+    const std::vector<EpisodeResult> results = evaluator.evaluate(requests);
+    std::vector<double> fitness(trials.size(), 0.0);
+    for (std::size_t i = 0; i < results.size(); ++i) fitness[i / starts.size()] += results[i].fitness;
+    for (double& f : fitness) f /= static_cast<double>(starts.size());
+
+    const bool improved = !esp.has_best() || *std::max_element(fitness.begin(), fitness.end()) > esp.best_fitness();
+    const esp::GenerationStats stats = esp.tell(fitness);
+    summary.history.push_back(stats);
+    summary.evaluations += results.size();
+    if (improved) {
+      summary.best_generation = g;
+      write_text_proto(summary.champion_file,
+                       make_champion(experiment, robot, shape, esp.best_networks(), esp.best_fitness(), g));
+    }
+    const double wall_g = std::chrono::duration<double>(Clock::now() - tg).count();
+    const double episodes = static_cast<double>(results.size());
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    csv << g << "," << exact(stats.best) << "," << exact(stats.mean) << "," << exact(stats.best_ever)
+        << "," << (stats.burst ? 1 : 0) << "\n";
+    csv.flush();
+    timing << g << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
+    timing.flush();
+    write_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
+    out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::fixed
+        << std::setprecision(4) << "  best " << stats.best << "  mean " << stats.mean
+        << "  best-ever " << stats.best_ever << std::setprecision(1) << "  evals/s "
+        << episodes / wall_g << "  elapsed " << elapsed << " s" << (stats.burst ? "  (burst)" : "")
+        << std::defaultfloat << std::endl;
+    summary.generations = g + 1;
+    if (experiment.has_target_fitness() && stats.best_ever >= experiment.target_fitness()) {
+      out << "evolve: target fitness " << experiment.target_fitness() << " reached" << std::endl;
+      break;
+    }
+  }
+  summary.best_fitness = esp.best_fitness();
+  summary.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace ihu::evolver

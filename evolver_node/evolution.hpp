@@ -1,0 +1,56 @@
+#pragma once
+// The evolution loop: ESP over every IHU network of the robot at once, evaluated by any
+// Evaluator (DDS societies, or the in-process composition). Writes into the run directory:
+//   generations.csv  one line per generation (deterministic: no wall times)
+//   timing.csv       wall time and evaluations per second per generation
+//   champion.pbtxt   the best society so far
+//   fitness.svg      best, mean and best-ever fitness per generation
+
+#include <filesystem>
+#include <ostream>
+#include <vector>
+
+#include "evolver_node/esp/esp.hpp"
+#include "evolver_node/farm.hpp"
+#include "experiment.pb.h"
+#include "society/robot_description.hpp"
+
+namespace ihu::evolver {
+
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  // Result i answers request i.
+  virtual std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& requests) = 0;
+};
+
+class FarmEvaluator : public Evaluator {
+ public:
+  explicit FarmEvaluator(Farm& farm) : farm_(farm) {}
+  std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& r) override {
+    return farm_.run(r);
+  }
+
+ private:
+  Farm& farm_;
+};
+
+struct EvolutionOptions {
+  std::filesystem::path run_dir;
+  std::ostream* progress = nullptr;  // one line per generation
+};
+
+struct EvolutionSummary {
+  int generations = 0;
+  double best_fitness = 0;
+  int best_generation = 0;
+  double wall_s = 0;
+  uint64_t evaluations = 0;
+  std::filesystem::path champion_file;
+  std::vector<esp::GenerationStats> history;
+};
+
+EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescription& robot,
+                        Evaluator& evaluator, const EvolutionOptions& options);
+
+}  // namespace ihu::evolver

@@ -1,0 +1,140 @@
+#include "evolver_node/experiment.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "society/input_error.hpp"
+#include "society/text_proto.hpp"
+#include "tasks/task.hpp"
+
+namespace ihu::evolver {
+namespace {
+
+template <typename T>
+std::string str(T v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+template <typename T>
+void require_range(const std::string& file, const std::string& field, T value, T lo, T hi) {
+  if (!(value >= lo && value <= hi)) {
+    throw InputError(file, field, "must be in [" + str(lo) + ", " + str(hi) + "]", str(value));
+  }
+}
+
+}  // namespace
+
+void validate_experiment(const schema::Experiment& e, const RobotDescription& robot,
+                         const std::string& file) {
+  require_range(file, "generations", e.generations(), 1, 1000000);
+  const auto& esp = e.esp();
+  require_range(file, "esp.hidden_units", esp.hidden_units(), 1, 64);
+  require_range(file, "esp.subpopulation_size", esp.subpopulation_size(), 4, 100000);
+  if (esp.subpopulation_size() % 2 != 0) {
+    throw InputError(file, "esp.subpopulation_size", "must be even", str(esp.subpopulation_size()));
+  }
+  require_range(file, "esp.mutation_rate", esp.mutation_rate(), 0.0, 1.0);
+  require_range(file, "esp.stagnation", esp.stagnation(), 1, 1000000);
+  require_range(file, "esp.trials_per_neuron", esp.trials_per_neuron(), 1, 10000);
+  require_range(file, "esp.init_weight_range", esp.init_weight_range(), 1e-9, 1e6);
+  require_range(file, "esp.cauchy_scale", esp.cauchy_scale(), 1e-12, 1e6);
+  require_range(file, "esp.cauchy_bound", esp.cauchy_bound(), 1e-12, 1e9);
+  require_range(file, "control_period_s", e.control_period_s(), 1e-4, 1.0);
+  require_range(file, "substeps", e.substeps(), 1, 10000);
+  require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);
+  if (episode_ticks(e) < 1) {
+    throw InputError(file, "task.episode_s", "shorter than one control period",
+                     str(e.task().episode_s()));
+  }
+  if (e.wiring() != "mesh" && e.wiring() != "relay") {
+    throw InputError(file, "wiring", "must be mesh or relay", e.wiring());
+  }
+  bool known = false;
+  for (const auto& name : tasks::task_names()) known = known || name == e.task().name();
+  if (!known) {
+    throw InputError(file, "task.name", "unknown task", e.task().name());
+  }
+  try {
+    tasks::make_task(e.task().name(), robot.devices);
+  } catch (const std::exception& error) {
+    throw InputError(file, "task.name", std::string("does not fit robot ") + robot.name + ": " +
+                     error.what(), e.task().name());
+  }
+  for (int i = 0; i < e.task().start_size(); ++i) {
+    const auto& s = e.task().start(i);
+    const std::string field = "task.start[" + std::to_string(i) + "].pose";
+    bool found = false;
+    for (const auto& p : robot.spec.pose()) found = found || p.name() == s.pose();
+    if (!found) throw InputError(file, field, "robot " + robot.name + " has no such pose", s.pose());
+  }
+}
+
+schema::Experiment load_experiment(const std::filesystem::path& file,
+                                   const std::filesystem::path& robots_root) {
+  schema::Experiment e;
+  parse_text_proto(file, e);
+  if (e.robot().empty()) throw InputError(file.string(), "robot", "must be set", "");
+  RobotDescription robot;
+  try {
+    robot = load_robot(robots_root, e.robot());
+  } catch (const InputError& error) {
+    throw InputError(file.string() + ": robot: " + error.what());
+  }
+  validate_experiment(e, robot, file.string());
+  return e;
+}
+
+esp::EspParams esp_params(const schema::Experiment& e) {
+  esp::EspParams p;
+  p.hidden_units = e.esp().hidden_units();
+  p.subpopulation_size = e.esp().subpopulation_size();
+  p.mutation_rate = e.esp().mutation_rate();
+  p.stagnation = e.esp().stagnation();
+  p.trials_per_neuron = e.esp().trials_per_neuron();
+  p.init_weight_range = e.esp().init_weight_range();
+  p.cauchy_scale = e.esp().cauchy_scale();
+  p.cauchy_bound = e.esp().cauchy_bound();
+  return p;
+}
+
+NetworkShape network_shape(const schema::Experiment& e, const RobotDescription& robot) {
+  NetworkShape s;
+  s.kind = e.network().kind() == schema::NetworkConfig::RECURRENT ? NetworkKind::kRecurrent
+                                                                  : NetworkKind::kFeedForward;
+  s.inputs = static_cast<int>(robot.devices.size());
+  s.hidden = e.esp().hidden_units();
+  return s;
+}
+
+uint32_t episode_ticks(const schema::Experiment& e) {
+  return static_cast<uint32_t>(std::llround(e.task().episode_s() / e.control_period_s()));
+}
+
+std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const RobotDescription& robot) {
+  EpisodeStart base;
+  base.seed = e.seed();
+  base.task = e.task().name();
+  base.ticks = episode_ticks(e);
+  base.control_period_s = e.control_period_s();
+  base.substeps = e.substeps();
+  base.pose = robot.default_pose_name();
+  std::vector<EpisodeStart> starts;
+  for (const auto& s : e.task().start()) {
+    EpisodeStart one = base;
+    one.pose = s.pose();
+    one.place = s.has_x_m() || s.has_y_m() || s.has_yaw_rad();
+    if (one.place) {
+      const auto& pose = robot.pose(s.pose());
+      one.x_m = s.has_x_m() ? s.x_m() : pose.x_m();
+      one.y_m = s.has_y_m() ? s.y_m() : pose.y_m();
+      one.yaw_rad = s.has_yaw_rad() ? s.yaw_rad() : pose.yaw_rad();
+    }
+    starts.push_back(one);
+  }
+  if (starts.empty()) starts.push_back(base);
+  return starts;
+}
+
+}  // namespace ihu::evolver

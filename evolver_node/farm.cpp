@@ -1,0 +1,209 @@
+#include "evolver_node/farm.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <iostream>
+#include <stdexcept>
+
+namespace ihu::evolver {
+
+using Clock = std::chrono::steady_clock;
+
+struct Farm::Society {
+  Manifest manifest;
+  std::unique_ptr<Endpoint> endpoint;  // opened from the caller's thread, never a receiver
+  bool alive = true;
+  uint64_t busy = 0;                   // evaluation id in flight, 0 when idle
+  Clock::time_point deadline;
+
+  bool ready() const {
+    return endpoint && alive && busy == 0 &&
+           endpoint->matched_readers(Topic::kChromosome) >= static_cast<int>(manifest.devices.size()) &&
+           endpoint->matched_readers(Topic::kEpisodeStart) >= 1;
+  }
+};
+
+Farm::Farm(Fabric& fabric, FarmOptions options)
+    : fabric_(fabric), options_(std::move(options)),
+      // evaluation ids unique across evolver restarts, so a bridge never mistakes a new
+      // evaluation for one it already answered
+      next_evaluation_(static_cast<uint64_t>(
+                           std::chrono::system_clock::now().time_since_epoch().count()) &
+                       0x00ffffffffffff00ull) {
+  EndpointSpec spec;
+  spec.name = "evolver:announcements";
+  spec.hears = {Topic::kManifest};
+  announcements_ = fabric_.open(spec, [this](const Message& m) {
+    if (const auto* manifest = std::get_if<Manifest>(&m)) on_manifest(*manifest);
+  });
+  announcements_->start();
+}
+
+Farm::~Farm() {
+  // endpoints first: no receiver may run on a half-destroyed farm
+  announcements_.reset();
+  for (auto& [id, s] : societies_) s->endpoint.reset();
+}
+
+void Farm::on_manifest(const Manifest& m) {
+  if (m.robot != options_.robot) {
+    ++counters_.foreign_manifests;
+    return;
+  }
+  auto& slot = societies_[m.society];
+  if (!slot) slot = std::make_unique<Society>();
+  slot->manifest = m;
+}
+
+std::size_t Farm::societies() const {
+  std::size_t n = 0;
+  for (const auto& [id, s] : societies_) n += s->endpoint && s->alive ? 1 : 0;
+  return n;
+}
+
+void Farm::wait_for_societies(std::size_t count) {
+  const auto deadline = Clock::now() + options_.discovery_timeout;
+  for (;;) {
+    std::size_t ready = 0;
+    std::vector<uint32_t> to_open;
+    fabric_.spin_until(
+        [&] {
+          ready = 0;
+          to_open.clear();
+          for (const auto& [id, s] : societies_) {
+            if (s->manifest.complete && !s->endpoint) to_open.push_back(id);
+            ready += s->ready() ? 1 : 0;
+          }
+          return ready >= count || !to_open.empty();
+        },
+        std::chrono::milliseconds(100));
+    // open endpoints here, on the caller's thread, not inside a DDS listener
+    for (uint32_t id : to_open) {
+      Society* s = societies_[id].get();
+      EndpointSpec spec;
+      spec.name = "evolver:society" + std::to_string(id);
+      spec.society = id;
+      spec.hears = {Topic::kEpisodeResult};
+      spec.says = {Topic::kChromosome, Topic::kEpisodeStart};
+      auto endpoint = fabric_.open(spec, [this](const Message& m) {
+        if (const auto* r = std::get_if<EpisodeResult>(&m)) on_result(*r);
+      });
+      endpoint->start();
+      fabric_.spin_until([&] { s->endpoint = std::move(endpoint); return true; }, std::chrono::milliseconds(0));
+      std::clog << "farm: society " << id << " (" << s->manifest.robot << ", "
+                << wiring_name(s->manifest.wiring) << ", host " << s->manifest.host << ", "
+                << s->manifest.devices.size() << " IHUs) joined" << std::endl;
+    }
+    if (ready >= count) return;
+    if (Clock::now() > deadline) {
+      throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
+                               options_.robot + " after " +
+                               std::to_string(options_.discovery_timeout.count() / 1000) +
+                               " s (found " + std::to_string(ready) + ")");
+    }
+  }
+}
+
+void Farm::dispatch() {
+  for (auto& [id, s] : societies_) {
+    if (pending_.empty()) return;
+    if (!s->ready()) continue;
+    const std::size_t index = pending_.front();
+    pending_.erase(pending_.begin());
+    const EvaluationRequest& request = (*batch_)[index];
+    const uint64_t evaluation = next_evaluation_++;
+    for (std::size_t d = 0; d < request.weights.size(); ++d) {
+      ChromosomePush push;
+      push.society = id;
+      push.evaluation = evaluation;
+      push.device = static_cast<uint16_t>(d);
+      push.kind = request.kind;
+      push.hidden = request.hidden;
+      push.weights = request.weights[d];
+      s->endpoint->send(push);
+    }
+    EpisodeStart start = request.episode;
+    start.society = id;
+    start.evaluation = evaluation;
+    s->endpoint->send(start);
+    s->busy = evaluation;
+    s->deadline = Clock::now() + options_.deadline_base +
+                  std::chrono::duration_cast<Clock::duration>(options_.deadline_per_tick * start.ticks);
+    in_flight_[evaluation] = index;
+    ++counters_.dispatched;
+  }
+}
+
+void Farm::on_result(const EpisodeResult& r) {
+  const auto it = in_flight_.find(r.evaluation);
+  if (it == in_flight_.end() || batch_ == nullptr) {
+    ++counters_.late_results;
+    return;
+  }
+  const std::size_t index = it->second;
+  in_flight_.erase(it);
+  if (auto s = societies_.find(r.society); s != societies_.end() && s->second->busy == r.evaluation) {
+    s->second->busy = 0;
+  }
+  if (!r.ok) {
+    failure_ = "society " + std::to_string(r.society) + ": episode failed: " + r.error;
+  }
+  results_[index] = r;
+  done_[index] = 1;
+  ++done_count_;
+  dispatch();
+}
+
+std::vector<EpisodeResult> Farm::run(const std::vector<EvaluationRequest>& requests) {
+  fabric_.spin_until(
+      [&] {
+        batch_ = &requests;
+        results_.assign(requests.size(), EpisodeResult{});
+        done_.assign(requests.size(), 0);
+        pending_.clear();
+        for (std::size_t i = 0; i < requests.size(); ++i) pending_.push_back(i);
+        in_flight_.clear();
+        done_count_ = 0;
+        failure_.clear();
+        dispatch();
+        return true;
+      },
+      std::chrono::milliseconds(0));
+  for (;;) {
+    const bool finished = fabric_.spin_until(
+        [&] { return done_count_ == requests.size() || !failure_.empty(); },
+        std::chrono::milliseconds(200));
+    if (finished) break;
+    // deadlines: a silent society loses its evaluation, which goes elsewhere
+    fabric_.spin_until(
+        [&] {
+          const auto now = Clock::now();
+          for (auto& [id, s] : societies_) {
+            if (s->busy == 0 || now < s->deadline) continue;
+            ++counters_.timeouts;
+            const auto it = in_flight_.find(s->busy);
+            std::clog << "farm: society " << id << " did not answer evaluation " << s->busy
+                      << " in time; dropped, evaluation re-sent" << std::endl;
+            if (it != in_flight_.end()) {
+              pending_.insert(pending_.begin(), it->second);
+              in_flight_.erase(it);
+            }
+            s->busy = 0;
+            s->alive = false;
+          }
+          const bool any = std::any_of(societies_.begin(), societies_.end(),
+                                       [](const auto& kv) { return kv.second->alive && kv.second->endpoint; });
+          if (!any) failure_ = "no society of robot " + options_.robot + " is left";
+          dispatch();
+          return true;
+        },
+        std::chrono::milliseconds(0));
+  }
+  std::string failure;
+  fabric_.spin_until([&] { failure = failure_; batch_ = nullptr; return true; }, std::chrono::milliseconds(0));
+  if (!failure.empty()) throw std::runtime_error(failure);
+  return results_;
+}
+
+}  // namespace ihu::evolver

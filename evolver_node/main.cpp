@@ -1,0 +1,49 @@
+// evolver_node: ESP over every IHU network of a robot, evaluated on IHU societies.
+//   hears: ihu/manifest (which societies exist), ihu/episode_result
+//   says:  ihu/chromosome (one per IHU per evaluation), ihu/episode_start
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "dds/dds_fabric.hpp"
+#include "evolver_node/commands.hpp"
+#include "society/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Evolver of IHU societies (ESP)"};
+  cli.require_subcommand(1);
+  ihu::evolver::EvolveOptions evolve;
+  evolve.domain = ihu::dds::default_domain();
+  auto* e = cli.add_subcommand("evolve", "evolve a society; writes champion, CSV and plot to the run dir");
+  e->add_option("--config", evolve.config, "experiment config (protobuf text)")->required();
+  e->add_option("--run-dir", evolve.run_dir, "output directory")->required();
+  e->add_flag("--inprocess", evolve.inprocess, "compose the society in this process (no DDS)");
+  e->add_option("--societies", evolve.societies, "DDS societies to wait for");
+  e->add_option("--domain", evolve.domain, "DDS domain id");
+  e->add_option("--seed", evolve.seed, "override the config's seed");
+  e->add_option("--generations", evolve.generations, "override the config's generation count");
+
+  ihu::evolver::EvaluateOptions evaluate;
+  evaluate.domain = ihu::dds::default_domain();
+  auto* v = cli.add_subcommand("evaluate", "run one episode of a champion; prints one JSON line");
+  v->add_option("--champion", evaluate.champion, "champion file")->required();
+  v->add_flag("--inprocess", evaluate.inprocess, "compose the society in this process (no DDS)");
+  v->add_option("--wiring", evaluate.wiring, "in-process wiring: mesh or relay");
+  v->add_option("--domain", evaluate.domain, "DDS domain id");
+  v->add_option("--seed", evaluate.seed, "episode seed");
+  v->add_option("--start", evaluate.start, "start x,y,yaw (m, m, rad)");
+  v->add_option("--pose", evaluate.pose, "named start pose of the robot");
+  v->add_option("--duration-s", evaluate.duration_s, "episode length in simulated seconds");
+  v->add_option("--trajectory-csv", evaluate.trajectory_csv, "write the base trajectory here");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    if (e->parsed()) return ihu::evolver::run_evolve(evolve, std::cout);
+    return ihu::evolver::run_evaluate(evaluate, std::cout);
+  } catch (const ihu::InputError& error) {
+    std::cerr << error.what() << std::endl;
+    return ihu::kExitBadInput;
+  } catch (const std::exception& error) {
+    std::cerr << "evolver_node: " << error.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs, and nothing when all is there.
+# Idempotent and quiet: prints only what it installs. Needs root (or sudo) to install.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libfastrtps-dev libfastcdr-dev libfoonathan-memory-dev fastddsgen fastdds-tools
+  libeigen3-dev libbullet-dev libprotobuf-dev protobuf-compiler
+  libgtest-dev libgmock-dev libcli11-dev liburdfdom-dev
+  iproute2 procps util-linux
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "bootstrap: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "bootstrap: done"

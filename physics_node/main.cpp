@@ -1,0 +1,73 @@
+// physics_node: the Bullet bridge of one society, and its clock.
+//   hears: ihu/episode_start, ihu/ready, ihu/output
+//   says:  ihu/manifest (durable), ihu/frame (every tick), ihu/episode_result
+#include <unistd.h>
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "bridge/bridge_driver.hpp"
+#include "dds/dds_fabric.hpp"
+#include "physics_node/physics_bridge.hpp"
+#include "society/input_error.hpp"
+#include "society/shutdown_signal.hpp"
+
+int main(int argc, char** argv) {
+  ihu::ShutdownSignal shutdown;
+  CLI::App cli{"Physics bridge of one IHU society (Bullet), over Fast DDS"};
+  std::string robot_name;
+  uint32_t society = 0;
+  std::string wiring = "relay";
+  int domain = ihu::dds::default_domain();
+  std::string host;
+  cli.add_option("--robot", robot_name, "robot folder name under robots/")->required();
+  bool list_devices = false;
+  cli.add_option("--society", society, "society id (default 0)");
+  cli.add_flag("--list-devices", list_devices, "print the robot's IHU device names and exit");
+  cli.add_option("--wiring", wiring, "mesh or relay");
+  cli.add_option("--domain", domain, "DDS domain id");
+  cli.add_option("--host", host, "host label announced in the manifest (default: hostname)");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    const ihu::Wiring w = ihu::parse_wiring(wiring, "--wiring");
+    if (host.empty()) {
+      char name[256] = {};
+      gethostname(name, sizeof name - 1);
+      host = name;
+    }
+    auto robot = ihu::load_robot(ihu::default_robots_root(), robot_name);
+    if (list_devices) {
+      for (const auto& d : robot.devices) std::cout << d.name << "\n";
+      return 0;
+    }
+    ihu::physics::PhysicsBridge bridge(std::move(robot));
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name});
+    ihu::BridgeDriver driver(society, w, host, bridge);
+    auto endpoint = fabric.open(driver.endpoint_spec(),
+                                [&driver](const ihu::Message& m) { driver.on_message(m); });
+    driver.attach(endpoint.get());
+    endpoint->start();
+    std::cout << "physics_node " << robot_name << ": society " << society << ", " << wiring
+              << " wiring, " << bridge.devices().size() << " IHUs, domain " << domain << std::endl;
+    bool announced = false;
+    while (!shutdown.wait_for(std::chrono::milliseconds(200))) {
+      if (!announced && fabric.spin_until([&] { return driver.complete(); }, std::chrono::milliseconds(0))) {
+        announced = true;
+        std::cout << "physics_node: all " << bridge.devices().size() << " IHUs up" << std::endl;
+      }
+    }
+    fabric.spin_until([&] {
+      std::cout << "physics_node: " << driver.episodes() << " episodes, " << driver.ignored_samples()
+                << " samples ignored" << std::endl;
+      return true;
+    }, std::chrono::milliseconds(0));
+    return 0;
+  } catch (const ihu::InputError& e) {
+    std::cerr << e.what() << std::endl;
+    return ihu::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "physics_node: " << e.what() << std::endl;
+    return 1;
+  }
+}

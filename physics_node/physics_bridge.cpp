@@ -1,0 +1,46 @@
+#include "physics_node/physics_bridge.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ihu::physics {
+
+PhysicsBridge::PhysicsBridge(RobotDescription robot)
+    : robot_(std::move(robot)), model_(build_robot_model(robot_)) {}
+
+void PhysicsBridge::begin_episode(const EpisodeStart& start) {
+  if (!(start.control_period_s > 0) || start.substeps < 1 || start.ticks < 1) {
+    throw std::invalid_argument("episode needs a positive control period, substeps and ticks");
+  }
+  const std::string pose_name = start.pose.empty() ? robot_.default_pose_name() : start.pose;
+  Placement placement;
+  placement.pose = &robot_.pose(pose_name);
+  placement.place = start.place;
+  placement.x_m = start.x_m;
+  placement.y_m = start.y_m;
+  placement.yaw_rad = start.yaw_rad;
+  // a fresh world per episode: a reset is bit-identical by construction
+  world_.reset();
+  world_ = std::make_unique<World>(model_, placement,
+                                   WorldSettings{start.control_period_s, start.substeps});
+}
+
+void PhysicsBridge::read_devices(std::vector<double>& raw) { world_->read_devices(raw); }
+
+void PhysicsBridge::advance(const std::vector<int>& commands, TickRecord& record) {
+  world_->command(commands);
+  world_->step();
+  const BaseState b = world_->base();
+  record.time_s = world_->time_s();
+  record.x_m = b.x_m;
+  record.y_m = b.y_m;
+  record.z_m = b.z_m;
+  record.roll_rad = b.roll_rad;
+  record.pitch_rad = b.pitch_rad;
+  record.yaw_rad = b.yaw_rad;
+  world_->read_devices(record.devices);
+  record.commands = commands;
+  record.touched_obstacle = world_->touched_obstacle();
+}
+
+}  // namespace ihu::physics

@@ -1,0 +1,30 @@
+#pragma once
+// The physics node's Bridge: a Bullet World per episode, built from a robot folder.
+
+#include <memory>
+
+#include "physics_node/world.hpp"
+#include "society/bridge.hpp"
+
+namespace ihu::physics {
+
+class PhysicsBridge : public Bridge {
+ public:
+  // Builds the immutable model once; throws InputError for what Bullet cannot represent.
+  explicit PhysicsBridge(RobotDescription robot);
+
+  const std::string& robot_name() const override { return robot_.name; }
+  const std::vector<DeviceInfo>& devices() const override { return robot_.devices; }
+  void begin_episode(const EpisodeStart& start) override;
+  void read_devices(std::vector<double>& raw) override;
+  void advance(const std::vector<int>& commands, TickRecord& record) override;
+
+  const RobotDescription& robot() const { return robot_; }
+
+ private:
+  RobotDescription robot_;
+  std::shared_ptr<const RobotModel> model_;
+  std::unique_ptr<World> world_;
+};
+
+}  // namespace ihu::physics

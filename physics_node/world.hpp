@@ -1,0 +1,73 @@
+#pragma once
+// The Bullet side of a physics bridge: an immutable robot model built once from a robot
+// folder, and a mutable world (one per episode) advanced one control period at a time.
+// Everything here is deterministic: the same model, pose, settings and command sequence give
+// bit-identical states, in any process.
+
+#include <memory>
+#include <vector>
+
+#include "society/robot_description.hpp"
+
+namespace ihu::physics {
+
+struct WorldSettings {
+  double control_period_s = 0.032;  // one tick
+  int substeps = 16;                // Bullet steps per tick (fixed step = period / substeps)
+};
+
+// Where the robot starts: a named pose, optionally moved to (x, y, yaw) on the ground.
+struct Placement {
+  const schema::Pose* pose = nullptr;  // required
+  bool place = false;
+  double x_m = 0;
+  double y_m = 0;
+  double yaw_rad = 0;
+};
+
+// Pose of the base link in the world frame.
+struct BaseState {
+  double x_m = 0;
+  double y_m = 0;
+  double z_m = 0;
+  double roll_rad = 0;
+  double pitch_rad = 0;
+  double yaw_rad = 0;
+};
+
+class RobotModel;  // URDF links, joints and shapes, flattened in Bullet order; immutable
+
+// Builds the model; throws InputError (file, field, value) for what Bullet cannot represent
+// (mesh geometry, missing inertial, ...).
+std::shared_ptr<const RobotModel> build_robot_model(const RobotDescription& robot);
+
+class World {
+ public:
+  World(std::shared_ptr<const RobotModel> model, const Placement& placement,
+        const WorldSettings& settings);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Raw reading of every device, in device-index order, in device units and clamped to the
+  // device range; an actuator reads its current target.
+  void read_devices(std::vector<double>& raw) const;
+
+  // One command per device: -1 step the target down, 0 hold, +1 step up (by command_step,
+  // clamped to [min, max]). Entries of sensor devices are ignored.
+  void command(const std::vector<int>& commands);
+
+  // Advances one control period.
+  void step();
+
+  BaseState base() const;
+  // True if any robot link touched a world box during the last step().
+  bool touched_obstacle() const;
+  double time_s() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ihu::physics

@@ -1,0 +1,44 @@
+#pragma once
+// The in-process fabric: every node of a society in one process, no DDS. Deliveries go
+// through one FIFO drained by spin_until(), so a run is single-threaded and its order is
+// fixed. Manifest and ready samples are durable, as over DDS: a late endpoint receives each
+// writer's last one.
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <utility>
+
+#include "society/transport.hpp"
+
+namespace ihu {
+
+class InProcessBus : public Fabric {
+ public:
+  InProcessBus();
+  ~InProcessBus() override;
+  std::unique_ptr<Endpoint> open(const EndpointSpec& spec, Receiver receiver) override;
+  bool spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) override;
+
+  // Deliveries made since construction.
+  uint64_t deliveries() const { return deliveries_; }
+
+ private:
+  class BusEndpoint;
+  struct Delivery {
+    BusEndpoint* to = nullptr;                 // null: a posted task
+    std::shared_ptr<const Message> message;
+    std::function<void()> task;
+  };
+
+  void route(BusEndpoint* from, const Message& message);
+  void detach(BusEndpoint* endpoint);
+
+  std::vector<BusEndpoint*> endpoints_;
+  std::deque<Delivery> queue_;
+  // last durable sample per (writer, topic)
+  std::map<std::pair<BusEndpoint*, int>, std::shared_ptr<const Message>> durable_;
+  uint64_t deliveries_ = 0;
+};
+
+}  // namespace ihu

@@ -1,0 +1,39 @@
+#include "society/messages.hpp"
+
+#include "society/input_error.hpp"
+
+namespace ihu {
+
+const char* wiring_name(Wiring w) { return w == Wiring::kMesh ? "mesh" : "relay"; }
+
+Wiring parse_wiring(const std::string& text, const std::string& field) {
+  if (text == "mesh") return Wiring::kMesh;
+  if (text == "relay") return Wiring::kRelay;
+  throw InputError(field + ": must be mesh or relay (value '" + text + "')");
+}
+
+double EpisodeResult::measurement(const std::string& name, double fallback) const {
+  for (const auto& m : measurements) {
+    if (m.name == name) return m.value;
+  }
+  return fallback;
+}
+
+const char* topic_name(Topic t) {
+  switch (t) {
+    case Topic::kManifest: return "ihu/manifest";
+    case Topic::kFrame: return "ihu/frame";
+    case Topic::kOutput: return "ihu/output";
+    case Topic::kChromosome: return "ihu/chromosome";
+    case Topic::kReady: return "ihu/ready";
+    case Topic::kEpisodeStart: return "ihu/episode_start";
+    case Topic::kEpisodeResult: return "ihu/episode_result";
+  }
+  return "ihu/unknown";
+}
+
+uint32_t society_of(const Message& m) {
+  return std::visit([](const auto& v) { return v.society; }, m);
+}
+
+}  // namespace ihu

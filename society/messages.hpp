@@ -1,0 +1,125 @@
+#pragma once
+// The society's messages as plain structs. The DDS types in idl/society.idl mirror them and
+// only dds/translate.cpp converts between the two. Every tick-path message carries
+// (society, evaluation, tick): evaluation 0 means "no evaluation" (start-up announcements).
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "society/network.hpp"
+#include "society/robot_description.hpp"
+
+namespace ihu {
+
+inline constexpr int kMaxDevices = 64;
+
+enum class Wiring : int { kMesh = 0, kRelay = 1 };
+const char* wiring_name(Wiring w);
+// Throws InputError naming `field` for anything but "mesh" or "relay".
+Wiring parse_wiring(const std::string& text, const std::string& field);
+
+// Bridge -> all, durable: the robot's devices, and whether every IHU is up.
+struct Manifest {
+  uint32_t society = 0;
+  std::string robot;
+  Wiring wiring = Wiring::kRelay;
+  std::string host;
+  bool complete = false;
+  std::vector<DeviceInfo> devices;
+};
+
+// Bridge -> IHUs at the start of tick t.
+struct SensorFrame {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint32_t tick = 0;
+  std::vector<double> sensors;  // raw readings s(t), device units, one per device
+  std::vector<double> outputs;  // relay wiring: o(t-1) per device; empty in the mesh wiring
+};
+
+// IHU -> bridge (and every IHU in the mesh wiring): o_i(t), quantised.
+struct IhuOutput {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint32_t tick = 0;
+  uint16_t device = 0;
+  double value = 0;
+};
+
+// Evolver -> one IHU.
+struct ChromosomePush {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint16_t device = 0;
+  NetworkKind kind = NetworkKind::kFeedForward;
+  int hidden = 0;
+  std::vector<double> weights;
+};
+
+// IHU -> bridge: holds the chromosome of `evaluation` (0: just up).
+struct IhuReady {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint16_t device = 0;
+};
+
+// Evolver -> bridge.
+struct EpisodeStart {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint64_t seed = 0;
+  std::string task;
+  uint32_t ticks = 0;
+  double control_period_s = 0.032;
+  int substeps = 16;
+  std::string pose;
+  bool place = false;  // override the pose's position
+  double x_m = 0;
+  double y_m = 0;
+  double yaw_rad = 0;
+};
+
+struct Measurement {
+  std::string name;
+  double value = 0;
+};
+
+// Bridge -> evolver.
+struct EpisodeResult {
+  uint32_t society = 0;
+  uint64_t evaluation = 0;
+  uint32_t ticks = 0;
+  double fitness = 0;
+  bool ok = true;
+  std::string error;
+  uint64_t trajectory_digest = 0;
+  uint64_t ignored_samples = 0;
+  std::vector<Measurement> measurements;
+  std::vector<double> trajectory;  // x_m, y_m, z_m, yaw_rad of the base after every tick
+
+  // Value of a named measurement, or `fallback`.
+  double measurement(const std::string& name, double fallback = 0) const;
+};
+
+using Message = std::variant<Manifest, SensorFrame, IhuOutput, ChromosomePush, IhuReady,
+                             EpisodeStart, EpisodeResult>;
+
+// One DDS topic per alternative, in the variant's order.
+enum class Topic : int {
+  kManifest = 0,
+  kFrame,
+  kOutput,
+  kChromosome,
+  kReady,
+  kEpisodeStart,
+  kEpisodeResult,
+};
+inline constexpr int kTopicCount = 7;
+
+inline Topic topic_of(const Message& m) { return static_cast<Topic>(m.index()); }
+const char* topic_name(Topic t);
+uint32_t society_of(const Message& m);
+
+}  // namespace ihu

@@ -1,0 +1,204 @@
+#include "society/robot_description.hpp"
+
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "society/input_error.hpp"
+#include "society/text_proto.hpp"
+
+namespace ihu {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+bool is_actuator_type(schema::Device::Type t) {
+  return t == schema::Device::JOINT_VELOCITY || t == schema::Device::JOINT_POSITION;
+}
+
+bool needs_joint(schema::Device::Type t) {
+  return is_actuator_type(t) || t == schema::Device::JOINT_ANGLE;
+}
+
+// Checks one device against the URDF; `field` is e.g. "device[3]".
+void validate_device(const std::string& file, const std::string& field,
+                     const schema::Device& d, const urdf::ModelInterface& urdf) {
+  if (d.name().empty()) {
+    throw InputError(file, field + ".name", "must be set", "");
+  }
+  if (d.kind() == schema::Device::KIND_UNSET) {
+    throw InputError(file, field + ".kind", "must be SENSOR or ACTUATOR", "KIND_UNSET");
+  }
+  if (d.type() == schema::Device::TYPE_UNSET) {
+    throw InputError(file, field + ".type", "must be set", "TYPE_UNSET");
+  }
+  const bool actuator = d.kind() == schema::Device::ACTUATOR;
+  if (actuator != is_actuator_type(d.type())) {
+    throw InputError(file, field + ".type", "does not fit kind " + schema::Device::Kind_Name(d.kind()),
+                     schema::Device::Type_Name(d.type()));
+  }
+  if (needs_joint(d.type())) {
+    auto joint = urdf.getJoint(d.joint());
+    if (!joint) {
+      throw InputError(file, field + ".joint", "no such joint in the URDF", d.joint());
+    }
+    if (joint->type == urdf::Joint::FIXED || joint->type == urdf::Joint::FLOATING ||
+        joint->type == urdf::Joint::PLANAR) {
+      throw InputError(file, field + ".joint", "must be revolute, continuous or prismatic", d.joint());
+    }
+  } else if (!urdf.getLink(d.link())) {
+    throw InputError(file, field + ".link", "no such link in the URDF", d.link());
+  }
+  if (!(d.min() < d.max())) {
+    throw InputError(file, field + ".max", "must exceed min " + num(d.min()), num(d.max()));
+  }
+  if (actuator) {
+    if (!(d.command_step() > 0) || d.command_step() > d.max() - d.min()) {
+      throw InputError(file, field + ".command_step", "must be in (0, max - min]",
+                       num(d.command_step()));
+    }
+    if (d.has_max_effort() && !(d.max_effort() > 0)) {
+      throw InputError(file, field + ".max_effort", "must be positive", num(d.max_effort()));
+    }
+  } else {
+    if (!(d.resolution() > 0) || d.resolution() > d.max() - d.min()) {
+      throw InputError(file, field + ".resolution", "must be in (0, max - min]",
+                       num(d.resolution()));
+    }
+  }
+  if (d.type() == schema::Device::PROXIMITY && !(d.range_m() > 0)) {
+    throw InputError(file, field + ".range_m", "must be positive", num(d.range_m()));
+  }
+  if (d.type() == schema::Device::ACCELEROMETER && (d.axis() < 0 || d.axis() > 2)) {
+    throw InputError(file, field + ".axis", "must be 0, 1 or 2", std::to_string(d.axis()));
+  }
+}
+
+}  // namespace
+
+int RobotDescription::device_index(const std::string& device_name) const {
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].name == device_name) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+const schema::Pose& RobotDescription::pose(const std::string& pose_name) const {
+  for (const auto& p : spec.pose()) {
+    if (p.name() == pose_name) {
+      return p;
+    }
+  }
+  throw InputError(spec_file.string(), "pose", "robot " + name + " has no such pose", pose_name);
+}
+
+std::filesystem::path default_robots_root() {
+  if (const char* env = std::getenv("IHU_ROBOTS_DIR")) {
+    return env;
+  }
+  return std::filesystem::path(IHU_SOURCE_DIR) / "robots";
+}
+
+std::filesystem::path robot_directory(const std::filesystem::path& robots_root,
+                                      const std::string& name) {
+  const auto dir = robots_root / name;
+  if (name.empty() || name.find('/') != std::string::npos ||
+      !std::filesystem::is_regular_file(dir / "robot.pbtxt")) {
+    throw InputError(robots_root.string(), "robot", "unknown robot (no " + name + "/robot.pbtxt)",
+                     name);
+  }
+  return dir;
+}
+
+RobotDescription load_robot(const std::filesystem::path& robots_root, const std::string& name) {
+  RobotDescription robot;
+  robot.directory = robot_directory(robots_root, name);
+  robot.spec_file = robot.directory / "robot.pbtxt";
+  const std::string file = robot.spec_file.string();
+  parse_text_proto(robot.spec_file, robot.spec);
+  const schema::Robot& spec = robot.spec;
+
+  if (spec.name() != name) {
+    throw InputError(file, "name", "must equal the folder name " + name, spec.name());
+  }
+  robot.name = name;
+  if (spec.urdf().empty()) {
+    throw InputError(file, "urdf", "must name the URDF file", "");
+  }
+  robot.urdf_file = robot.directory / spec.urdf();
+  robot.urdf_xml = read_file(robot.urdf_file);
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(robot.urdf_xml);
+  if (!urdf) {
+    throw InputError(robot.urdf_file.string(), "robot", "malformed URDF (urdfdom refused it)",
+                     spec.urdf());
+  }
+
+  if (spec.device_size() == 0 || spec.device_size() > 64) {
+    throw InputError(file, "device", "a robot needs 1 to 64 devices",
+                     std::to_string(spec.device_size()));
+  }
+  std::set<std::string> names;
+  for (int i = 0; i < spec.device_size(); ++i) {
+    const auto& d = spec.device(i);
+    const std::string field = "device[" + std::to_string(i) + "]";
+    validate_device(file, field, d, *urdf);
+    if (!names.insert(d.name()).second) {
+      throw InputError(file, field + ".name", "duplicate device name", d.name());
+    }
+    DeviceInfo info;
+    info.name = d.name();
+    info.kind = d.kind() == schema::Device::ACTUATOR ? DeviceKind::kActuator : DeviceKind::kSensor;
+    info.type = d.type();
+    info.min = d.min();
+    info.max = d.max();
+    info.resolution = d.resolution();
+    info.command_step = d.command_step();
+    robot.devices.push_back(info);
+  }
+
+  std::set<std::string> pose_names;
+  for (int i = 0; i < spec.pose_size(); ++i) {
+    const auto& p = spec.pose(i);
+    const std::string field = "pose[" + std::to_string(i) + "]";
+    if (p.name().empty() || !pose_names.insert(p.name()).second) {
+      throw InputError(file, field + ".name", "must be set and unique", p.name());
+    }
+    for (int j = 0; j < p.joint_size(); ++j) {
+      if (!urdf->getJoint(p.joint(j).joint())) {
+        throw InputError(file, field + ".joint[" + std::to_string(j) + "].joint",
+                         "no such joint in the URDF", p.joint(j).joint());
+      }
+    }
+  }
+  if (spec.pose_size() == 0) {
+    throw InputError(file, "pose", "a robot needs at least one named pose", "0");
+  }
+  if (spec.has_default_pose() && !pose_names.count(spec.default_pose())) {
+    throw InputError(file, "default_pose", "no such pose", spec.default_pose());
+  }
+  for (int i = 0; i < spec.link_contact_size(); ++i) {
+    if (!urdf->getLink(spec.link_contact(i).link())) {
+      throw InputError(file, "link_contact[" + std::to_string(i) + "].link",
+                       "no such link in the URDF", spec.link_contact(i).link());
+    }
+  }
+  for (int i = 0; i < spec.world().box_size(); ++i) {
+    const auto& b = spec.world().box(i);
+    if (!(b.size_m().x() > 0 && b.size_m().y() > 0 && b.size_m().z() > 0)) {
+      throw InputError(file, "world.box[" + std::to_string(i) + "].size_m",
+                       "every extent must be positive", b.name());
+    }
+  }
+  return robot;
+}
+
+}  // namespace ihu

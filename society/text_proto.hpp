@@ -1,0 +1,24 @@
+#pragma once
+// Reading protobuf text files with errors that name the file, line, column and problem.
+
+#include <filesystem>
+#include <string>
+
+#include <google/protobuf/message.h>
+
+namespace ihu {
+
+// Reads the whole file; throws InputError if it cannot be read.
+std::string read_file(const std::filesystem::path& file);
+
+// Parses text-format `file` into `message`; unknown fields and syntax errors throw InputError
+// ("FILE:LINE:COL: problem").
+void parse_text_proto(const std::filesystem::path& file, google::protobuf::Message& message);
+
+// Writes `message` in text format to `file` atomically (temporary file, then rename).
+void write_text_proto(const std::filesystem::path& file, const google::protobuf::Message& message);
+
+// Writes bytes to `file` atomically (temporary file, fsync, then rename).
+void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);
+
+}  // namespace ihu

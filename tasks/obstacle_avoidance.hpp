@@ -1,0 +1,34 @@
+#pragma once
+// Obstacle avoidance with the fitness of Floreano & Mondada (1994), averaged over ticks:
+//   phi = V * (1 - sqrt(dV)) * (1 - i)
+// V: mean absolute wheel speed target / top speed; dV: |left - right| / (max - min) of the
+// signed targets; i: the highest proximity reading, normalised to [0, 1], and 1 in a tick in
+// which the robot touched an obstacle (an infrared sensor reads its maximum when touching;
+// without this a robot with front sensors only earns full marks reversing into a wall).
+// Needs exactly two JOINT_VELOCITY actuators (left first) and at least one PROXIMITY sensor.
+
+#include "tasks/task.hpp"
+
+namespace ihu::tasks {
+
+inline constexpr const char* kObstacleAvoidance = "obstacle_avoidance";
+
+class ObstacleAvoidance : public Task {
+ public:
+  explicit ObstacleAvoidance(const std::vector<DeviceInfo>& devices);
+  void on_tick(const TickRecord& record) override;
+  TaskOutcome finish() override;
+
+  // phi of one tick, from the two wheel targets and the highest normalised proximity.
+  static double phi(double left, double right, double top_speed, double proximity);
+
+ private:
+  int left_ = -1, right_ = -1;
+  std::vector<int> proximity_;
+  double top_speed_ = 1;
+  std::vector<DeviceInfo> devices_;
+  double phi_sum_ = 0;
+  uint32_t ticks_ = 0;
+};
+
+}  // namespace ihu::tasks

@@ -1,0 +1,20 @@
+#include "tasks/task.hpp"
+
+#include <stdexcept>
+
+#include "tasks/obstacle_avoidance.hpp"
+
+namespace ihu::tasks {
+
+std::vector<std::string> task_names() { return {kObstacleAvoidance}; }
+
+std::unique_ptr<Task> make_task(const std::string& name, const std::vector<DeviceInfo>& devices) {
+  if (name == kObstacleAvoidance) {
+    return std::make_unique<ObstacleAvoidance>(devices);
+  }
+  std::string known;
+  for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown task '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace ihu::tasks

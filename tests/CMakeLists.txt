@@ -1,0 +1,10 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/physics_tests.cmake)
+
+# Layer by layer: networks, quantisation, ESP, robot files.
+ihu_add_test(network_test SOURCES network_test.cpp LIBS ihu::society)
+ihu_add_test(quantisation_test SOURCES quantisation_test.cpp LIBS ihu::society)
+ihu_add_test(esp_test SOURCES esp_test.cpp LIBS ihu::esp)
+ihu_add_test(robot_description_test SOURCES robot_description_test.cpp LIBS ihu::society)

@@ -1,0 +1,2 @@
+# Bullet bridge tests (physics_node/).
+ihu_add_test(world_test SOURCES world_test.cpp LIBS ihu::physics)

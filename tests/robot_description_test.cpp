@@ -1,0 +1,110 @@
+#include "society/robot_description.hpp"
+
+#include <gtest/gtest.h>
+
+#include "society/input_error.hpp"
+#include "test_support.hpp"
+
+namespace ihu {
+namespace {
+
+using testing::ScratchDir;
+using testing::write_text;
+
+const char* kUrdf = R"(<?xml version="1.0"?>
+<robot name="tiny">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="arm"><inertial><mass value="0.1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><sphere radius="0.02"/></geometry></collision></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+)";
+
+const char* kSpec = R"(name: "tiny"
+urdf: "robot.urdf"
+device { name: "angle" kind: SENSOR type: JOINT_ANGLE joint: "shoulder" min: -1 max: 1 resolution: 0.1 }
+device { name: "motor" kind: ACTUATOR type: JOINT_POSITION joint: "shoulder" min: -1 max: 1 command_step: 0.05 }
+pose { name: "rest" z_m: 0.05 }
+)";
+
+// Message of the InputError that loading `spec` (and `urdf`) raises; "" if none.
+std::string load_error(const std::string& spec, const std::string& urdf = kUrdf) {
+  ScratchDir dir("ihu_robot");
+  write_text(dir / "tiny/robot.pbtxt", spec);
+  write_text(dir / "tiny/robot.urdf", urdf);
+  try {
+    load_robot(dir.path(), "tiny");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobotDescriptionTest, LoadsTheTwoWheeledRobot) {
+  const RobotDescription robot = load_robot(testing::source_dir() / "robots", "two_wheeled");
+  ASSERT_EQ(robot.devices.size(), 4u);
+  EXPECT_EQ(robot.devices[0].name, "left_ir");
+  EXPECT_EQ(robot.devices[0].kind, DeviceKind::kSensor);
+  EXPECT_EQ(robot.devices[3].name, "right_wheel");
+  EXPECT_EQ(robot.devices[3].kind, DeviceKind::kActuator);
+  EXPECT_EQ(robot.device_index("left_wheel"), 2);
+  EXPECT_EQ(robot.device_index("nothing"), -1);
+  EXPECT_EQ(robot.default_pose_name(), "start");
+  EXPECT_NO_THROW(robot.pose("elsewhere"));
+  EXPECT_THROW(robot.pose("nowhere"), InputError);
+}
+
+TEST(RobotDescriptionTest, ASmallValidRobotLoads) { EXPECT_EQ(load_error(kSpec), ""); }
+
+TEST(RobotDescriptionTest, UnknownRobotIsNamed) {
+  try {
+    load_robot(testing::source_dir() / "robots", "no_such_robot");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_robot"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotDescriptionTest, MalformedUrdfNamesTheFile) {
+  const std::string e = load_error(kSpec, "<robot name='tiny'><link name='base'>");
+  EXPECT_NE(e.find("robot.urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed URDF"), std::string::npos) << e;
+}
+
+TEST(RobotDescriptionTest, UnknownFieldGivesFileLineAndField) {
+  const std::string e = load_error(std::string(kSpec) + "colour: \"red\"\n");
+  EXPECT_NE(e.find("robot.pbtxt:6:"), std::string::npos) << e;
+  EXPECT_NE(e.find("colour"), std::string::npos) << e;
+}
+
+TEST(RobotDescriptionTest, OutOfRangeValuesNameFieldAndValue) {
+  std::string spec = kSpec;
+  spec.replace(spec.find("resolution: 0.1"), 15, "resolution: 5");
+  std::string e = load_error(spec);
+  EXPECT_NE(e.find("device[0].resolution"), std::string::npos) << e;
+  EXPECT_NE(e.find("'5'"), std::string::npos) << e;
+
+  spec = kSpec;
+  spec.replace(spec.find("joint: \"shoulder\""), 17, "joint: \"elbow\"");
+  e = load_error(spec);
+  EXPECT_NE(e.find("device[0].joint"), std::string::npos) << e;
+  EXPECT_NE(e.find("'elbow'"), std::string::npos) << e;
+
+  spec = kSpec;
+  spec.replace(spec.find("type: JOINT_POSITION"), 20, "type: JOINT_ANGLE");
+  e = load_error(spec);
+  EXPECT_NE(e.find("device[1].type"), std::string::npos) << e;
+}
+
+TEST(RobotDescriptionTest, DuplicateDeviceNamesAreRefused) {
+  std::string spec = kSpec;
+  spec.replace(spec.find("name: \"motor\""), 13, "name: \"angle\"");
+  const std::string e = load_error(spec);
+  EXPECT_NE(e.find("device[1].name"), std::string::npos) << e;
+  EXPECT_NE(e.find("duplicate"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace ihu

@@ -1,0 +1,152 @@
+#pragma once
+// What several tests share: the source and binary folders, scratch directories, and child
+// processes started (and always stopped) by PID.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace ihu::testing {
+
+inline std::filesystem::path source_dir() {
+  const char* d = std::getenv("IHU_SOURCE_DIR");
+  return d ? d : std::filesystem::current_path();
+}
+
+inline std::filesystem::path bin_dir() {
+  const char* d = std::getenv("IHU_BIN_DIR");
+  return d ? d : std::filesystem::current_path() / "build" / "bin";
+}
+
+// A fresh directory under /tmp, removed with the object.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& stem) {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() /
+            (stem + "_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::filesystem::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
+
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A DDS domain of this test run's own, so concurrent runs never meet.
+inline int private_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+// A child process with stdout and stderr in `log`; stopped (TERM, then KILL) by PID.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::filesystem::path& log,
+        const std::vector<std::string>& extra_env = {}) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e; ++e) env_text.emplace_back(*e);
+    for (const auto& e : extra_env) env_text.push_back(e);
+    std::vector<char*> env;
+    for (auto& e : env_text) env.push_back(e.data());
+    env.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), env.data()) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (pid_ <= 0 || exited_) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      status_ = status;
+      return false;
+    }
+    return true;
+  }
+  // Waits up to `timeout` for the child to end; returns its exit code (or -signal), or -1000.
+  int wait(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (running()) {
+      if (std::chrono::steady_clock::now() > deadline) return -1000;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return exit_code();
+  }
+  int exit_code() const {
+    if (WIFEXITED(status_)) return WEXITSTATUS(status_);
+    if (WIFSIGNALED(status_)) return -WTERMSIG(status_);
+    return -1;
+  }
+  int stop() {
+    if (!running()) return exit_code();
+    ::kill(pid_, SIGTERM);
+    if (wait(std::chrono::milliseconds(5000)) == -1000) {
+      ::kill(pid_, SIGKILL);
+      wait(std::chrono::milliseconds(5000));
+    }
+    return exit_code();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+};
+
+// Runs a command to completion (bounded by `timeout`); returns the exit code, output in `out`.
+inline int run_command(const std::vector<std::string>& argv, std::string& out,
+                       std::chrono::milliseconds timeout = std::chrono::milliseconds(120000),
+                       const std::vector<std::string>& extra_env = {}) {
+  ScratchDir dir("ihu_cmd");
+  const auto log = dir / "out.log";
+  int code;
+  {
+    Child child(argv, log, extra_env);
+    code = child.wait(timeout);
+    if (code == -1000) child.stop();
+  }
+  out = read_text(log);
+  return code;
+}
+
+}  // namespace ihu::testing
