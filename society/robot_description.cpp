@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include <console_bridge/console.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -18,6 +19,20 @@ std::string num(double v) {
   s << v;
   return s.str();
 }
+
+// Catches urdfdom's console messages so a parse error becomes part of our one-line error.
+class FirstUrdfError : public console_bridge::OutputHandler {
+ public:
+  FirstUrdfError() { console_bridge::useOutputHandler(this); }
+  ~FirstUrdfError() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_.empty()) first_ = text;
+  }
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
 
 bool is_actuator_type(schema::Device::Type t) {
   return t == schema::Device::JOINT_VELOCITY || t == schema::Device::JOINT_POSITION;
@@ -136,9 +151,16 @@ RobotDescription load_robot(const std::filesystem::path& robots_root, const std:
   }
   robot.urdf_file = robot.directory / spec.urdf();
   robot.urdf_xml = read_file(robot.urdf_file);
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(robot.urdf_xml);
+  urdf::ModelInterfaceSharedPtr urdf;
+  std::string urdf_error;
+  {
+    FirstUrdfError errors;
+    urdf = urdf::parseURDF(robot.urdf_xml);
+    urdf_error = errors.first();
+  }
   if (!urdf) {
-    throw InputError(robot.urdf_file.string(), "robot", "malformed URDF (urdfdom refused it)",
+    throw InputError(robot.urdf_file.string(), "robot",
+                     "malformed URDF: " + (urdf_error.empty() ? std::string("urdfdom refused it") : urdf_error),
                      spec.urdf());
   }
 

@@ -8,3 +8,7 @@ ihu_add_test(network_test SOURCES network_test.cpp LIBS ihu::society)
 ihu_add_test(quantisation_test SOURCES quantisation_test.cpp LIBS ihu::society)
 ihu_add_test(esp_test SOURCES esp_test.cpp LIBS ihu::esp)
 ihu_add_test(robot_description_test SOURCES robot_description_test.cpp LIBS ihu::society)
+
+# Whole societies: in-process and real Fast DDS processes must agree bit for bit.
+ihu_add_test(society_equivalence_test SOURCES society_equivalence_test.cpp LIBS ihu::evolver TIMEOUT 300)
+ihu_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS ihu::society)

@@ -1,0 +1,128 @@
+// Bad input gets one clear line naming the file, field and value, and exit code 2, from the
+// real executables.
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace ihu {
+namespace {
+
+using testing::ScratchDir;
+using testing::write_text;
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome run(const std::string& binary, std::vector<std::string> args,
+            const std::vector<std::string>& env = {}) {
+  args.insert(args.begin(), (testing::bin_dir() / binary).string());
+  Outcome o;
+  o.code = testing::run_command(args, o.output, std::chrono::milliseconds(30000), env);
+  return o;
+}
+
+// Exit code 2 and exactly one line of output that contains every `needle`.
+void expect_one_clear_line(const Outcome& o, const std::vector<std::string>& needles) {
+  EXPECT_EQ(o.code, 2) << o.output;
+  std::string line = o.output;
+  while (!line.empty() && line.back() == '\n') line.pop_back();
+  EXPECT_EQ(line.find('\n'), std::string::npos) << "more than one line:\n" << o.output;
+  for (const auto& n : needles) EXPECT_NE(line.find(n), std::string::npos) << n << " not in: " << line;
+}
+
+std::string config_text() {
+  return testing::read_text(testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt");
+}
+
+TEST(BadInputTest, UnknownRobot) {
+  expect_one_clear_line(run("physics_node", {"--robot", "no_such_robot", "--society", "0"}),
+                        {"robot", "no_such_robot"});
+}
+
+TEST(BadInputTest, UnknownDevice) {
+  expect_one_clear_line(
+      run("ihu_node", {"--robot", "two_wheeled", "--device", "tail", "--society", "0"}),
+      {"robot.pbtxt", "device", "tail"});
+}
+
+TEST(BadInputTest, MalformedUrdfAndDeviceFile) {
+  ScratchDir dir("ihu_bad_robot");
+  const std::string spec = testing::read_text(testing::source_dir() / "robots/two_wheeled/robot.pbtxt");
+  std::string renamed = spec;
+  renamed.replace(renamed.find("name: \"two_wheeled\""), 19, "name: \"broken\"");
+  write_text(dir / "broken/robot.pbtxt", renamed);
+  write_text(dir / "broken/robot.urdf", "<robot name='broken'><link name='base_link'>");
+  const std::string env = "IHU_ROBOTS_DIR=" + dir.path().string();
+  expect_one_clear_line(run("physics_node", {"--robot", "broken"}, {env}),
+                        {"broken/robot.urdf", "malformed URDF", "robot.urdf"});
+
+  write_text(dir / "broken/robot.urdf",
+             testing::read_text(testing::source_dir() / "robots/two_wheeled/robot.urdf"));
+  std::string bad = renamed;
+  bad.replace(bad.find("resolution: 0.05"), 16, "resolution: -1");
+  write_text(dir / "broken/robot.pbtxt", bad);
+  expect_one_clear_line(run("physics_node", {"--robot", "broken"}, {env}),
+                        {"broken/robot.pbtxt", "device[0].resolution", "'-1'"});
+
+  write_text(dir / "broken/robot.pbtxt", renamed + "\nwheels: 3\n");
+  expect_one_clear_line(run("physics_node", {"--robot", "broken"}, {env}),
+                        {"broken/robot.pbtxt:", "wheels"});
+}
+
+TEST(BadInputTest, ConfigWithUnknownFieldOrValueOutOfRange) {
+  ScratchDir dir("ihu_bad_config");
+  write_text(dir / "unknown.pbtxt", config_text() + "\npopulation: 12\n");
+  expect_one_clear_line(
+      run("evolver_node", {"evolve", "--inprocess", "--config", (dir / "unknown.pbtxt").string(),
+                           "--run-dir", (dir / "run").string()}),
+      {"unknown.pbtxt:", "population"});
+
+  std::string range = config_text();
+  range.replace(range.find("mutation_rate: 0.4"), 18, "mutation_rate: 1.5");
+  write_text(dir / "range.pbtxt", range);
+  expect_one_clear_line(
+      run("evolver_node", {"evolve", "--inprocess", "--config", (dir / "range.pbtxt").string(),
+                           "--run-dir", (dir / "run").string()}),
+      {"range.pbtxt", "esp.mutation_rate", "'1.5'"});
+
+  std::string pose = config_text();
+  pose.replace(pose.find("pose: \"start\""), 13, "pose: \"moon\"");
+  write_text(dir / "pose.pbtxt", pose);
+  expect_one_clear_line(
+      run("evolver_node", {"evolve", "--inprocess", "--config", (dir / "pose.pbtxt").string(),
+                           "--run-dir", (dir / "run").string()}),
+      {"pose.pbtxt", "task.start[0].pose", "'moon'"});
+}
+
+TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
+  ScratchDir dir("ihu_bad_champion");
+  // evolve one tiny generation to get a well-formed champion, then damage it
+  std::string cfg = config_text();
+  cfg.replace(cfg.find("generations: 30"), 15, "generations: 1");
+  cfg.replace(cfg.find("subpopulation_size: 10"), 22, "subpopulation_size: 4");
+  cfg.replace(cfg.find("trials_per_neuron: 10"), 21, "trials_per_neuron: 1");
+  cfg.replace(cfg.find("episode_s: 20"), 13, "episode_s: 1");
+  write_text(dir / "tiny.pbtxt", cfg);
+  const Outcome evolved = run("evolver_node", {"evolve", "--inprocess", "--config", (dir / "tiny.pbtxt").string(),
+                                               "--run-dir", (dir / "run").string()});
+  ASSERT_EQ(evolved.code, 0) << evolved.output;
+  std::string champion = testing::read_text(dir / "run/champion.pbtxt");
+  // drop the last weight of the second network
+  const auto second = champion.find("network {", champion.find("network {") + 1);
+  const auto end = champion.find('}', second);
+  const auto last_weight = champion.rfind("weight:", end);
+  champion.erase(last_weight, champion.find('\n', last_weight) - last_weight + 1);
+  write_text(dir / "short.pbtxt", champion);
+  expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion", (dir / "short.pbtxt").string()}),
+                        {"short.pbtxt", "network[1].weight", "expected 48 weights", "'47'"});
+
+  expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion",
+                                             (dir / "run/champion.pbtxt").string(), "--start", "1,2"}),
+                        {"--start", "'1,2'"});
+}
+
+}  // namespace
+}  // namespace ihu
