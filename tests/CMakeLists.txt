@@ -12,3 +12,5 @@ ihu_add_test(robot_description_test SOURCES robot_description_test.cpp LIBS ihu:
 # Whole societies: in-process and real Fast DDS processes must agree bit for bit.
 ihu_add_test(society_equivalence_test SOURCES society_equivalence_test.cpp LIBS ihu::evolver TIMEOUT 300)
 ihu_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS ihu::society)
+ihu_add_test(protocol_test SOURCES protocol_test.cpp LIBS ihu::composer)
+ihu_add_test(launcher_test SOURCES launcher_test.cpp LIBS ihu::society TIMEOUT 400)

@@ -1,0 +1,104 @@
+// The shell launchers, run for real: society.sh starts a bridge and one ihu_node per device
+// and stops them all by PID on TERM; evolve.sh runs a short evolution over DDS whose champion
+// is byte-identical to the same run composed in-process.
+
+#include <signal.h>
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "test_support.hpp"
+
+namespace ihu {
+namespace {
+
+using testing::Child;
+using testing::ScratchDir;
+
+std::string script(const std::string& name) {
+  return (testing::source_dir() / "launch_scripts" / name).string();
+}
+
+std::vector<pid_t> pids_in(const std::string& log) {
+  std::smatch m;
+  std::vector<pid_t> pids;
+  if (std::regex_search(log, m, std::regex("society.sh: pids ([0-9 ]+)"))) {
+    std::istringstream in(m[1].str());
+    pid_t p;
+    while (in >> p) pids.push_back(p);
+  }
+  return pids;
+}
+
+// A two-generation experiment that takes seconds.
+std::filesystem::path tiny_config(const ScratchDir& dir) {
+  std::string cfg = testing::read_text(testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt");
+  cfg.replace(cfg.find("generations: 30"), 15, "generations: 2");
+  cfg.replace(cfg.find("subpopulation_size: 10"), 22, "subpopulation_size: 4");
+  cfg.replace(cfg.find("trials_per_neuron: 10"), 21, "trials_per_neuron: 2");
+  cfg.replace(cfg.find("episode_s: 15"), 13, "episode_s: 2");
+  const auto file = dir / "tiny.pbtxt";
+  testing::write_text(file, cfg);
+  return file;
+}
+
+TEST(LauncherTest, SocietyStartsEveryDeviceAndStopsThemByPid) {
+  ScratchDir dir("ihu_launcher");
+  const std::string domain = std::to_string(testing::private_domain());
+  Child society({script("society.sh"), "--robot", "two_wheeled", "--society", "3", "--wiring", "mesh",
+                 "--domain", domain, "--run-dir", (dir / "run").string()},
+                dir / "society.log");
+  std::vector<pid_t> pids;
+  for (int i = 0; i < 100 && pids.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    pids = pids_in(testing::read_text(dir / "society.log"));
+  }
+  ASSERT_EQ(pids.size(), 5u) << testing::read_text(dir / "society.log");  // bridge + 4 IHUs
+  for (const char* log : {"bridge_s3.log", "ihu_s3_left_ir.log", "ihu_s3_right_ir.log",
+                          "ihu_s3_left_wheel.log", "ihu_s3_right_wheel.log"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "run" / log)) << log;
+  }
+  // the society answers: wait for the bridge to see all IHUs up
+  bool up = false;
+  for (int i = 0; i < 150 && !up; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    up = testing::read_text(dir / "run/bridge_s3.log").find("all 4 IHUs up") != std::string::npos;
+  }
+  EXPECT_TRUE(up) << testing::read_text(dir / "run/bridge_s3.log");
+
+  ::kill(society.pid(), SIGTERM);
+  EXPECT_EQ(society.wait(std::chrono::milliseconds(10000)), 0);
+  for (pid_t p : pids) EXPECT_NE(::kill(p, 0), 0) << "child " << p << " still runs";
+}
+
+TEST(LauncherTest, EvolveOverDdsGivesTheInProcessChampion) {
+  ScratchDir dir("ihu_evolve");
+  const auto config = tiny_config(dir);
+  std::string out;
+  ASSERT_EQ(testing::run_command({(testing::bin_dir() / "evolver_node").string(), "evolve", "--inprocess",
+                                  "--config", config.string(), "--run-dir", (dir / "inprocess").string()},
+                                 out),
+            0)
+      << out;
+  for (const std::string wiring : {"relay", "mesh"}) {
+    const auto run_dir = dir / ("dds_" + wiring);
+    ASSERT_EQ(testing::run_command({script("evolve.sh"), "--config", config.string(), "--societies", "1",
+                                    "--wiring", wiring, "--domain", std::to_string(testing::private_domain()),
+                                    "--run-dir", run_dir.string()},
+                                   out, std::chrono::milliseconds(180000)),
+              0)
+        << out;
+    EXPECT_NE(out.find("gen    2/2"), std::string::npos) << out;
+    EXPECT_EQ(testing::read_text(run_dir / "champion.pbtxt"), testing::read_text(dir / "inprocess/champion.pbtxt"))
+        << wiring;
+    EXPECT_EQ(testing::read_text(run_dir / "generations.csv"), testing::read_text(dir / "inprocess/generations.csv"))
+        << wiring;
+    EXPECT_TRUE(std::filesystem::exists(run_dir / "evolver.log"));
+    EXPECT_TRUE(std::filesystem::exists(run_dir / "ihu_s0_right_wheel.log"));
+    EXPECT_TRUE(std::filesystem::exists(run_dir / "fitness.svg"));
+  }
+}
+
+}  // namespace
+}  // namespace ihu

@@ -1,0 +1,113 @@
+// The tick protocol on the in-process bus with the real physics bridge: samples of another
+// society, another evaluation or an old tick are dropped and counted, never used.
+
+#include <gtest/gtest.h>
+
+#include "evolver_node/champion.hpp"
+#include "evolver_node/composer.hpp"
+#include "evolver_node/esp/rng.hpp"
+#include "evolver_node/experiment.hpp"
+#include "evolver_node/farm.hpp"
+#include "test_support.hpp"
+
+namespace ihu {
+namespace {
+
+struct Fixture {
+  RobotDescription robot = load_robot(testing::source_dir() / "robots", "two_wheeled");
+  evolver::EvaluationRequest request;
+
+  Fixture() {
+    const schema::Experiment e = evolver::load_experiment(
+        testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt", testing::source_dir() / "robots");
+    const NetworkShape shape = evolver::network_shape(e, robot);
+    esp::Rng rng(9);
+    request.kind = shape.kind;
+    request.hidden = shape.hidden;
+    for (std::size_t d = 0; d < robot.devices.size(); ++d) {
+      std::vector<double> w;
+      for (int i = 0; i < shape.weight_count(); ++i) w.push_back(rng.uniform(-6, 6));
+      request.weights.push_back(w);
+    }
+    request.episode = evolver::episode_starts(e, robot).front();
+    request.episode.ticks = 60;
+  }
+};
+
+EpisodeResult run_once(const Fixture& f, Wiring wiring, bool inject) {
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, f.robot, wiring, 0);
+  // a rogue on society 0's partition: at tick 10 it sends samples that must be dropped
+  EndpointSpec spec;
+  spec.name = "rogue";
+  spec.society = 0;
+  spec.hears = {Topic::kFrame};
+  spec.says = {Topic::kFrame, Topic::kOutput};
+  std::unique_ptr<Endpoint> rogue;
+  rogue = bus.open(spec, [&](const Message& m) {
+    const auto& frame = std::get<SensorFrame>(m);
+    if (!inject || frame.tick != 10) return;
+    SensorFrame foreign = frame;
+    foreign.society = 7;                       // another society
+    rogue->send(foreign);
+    SensorFrame other_evaluation = frame;
+    other_evaluation.evaluation += 1;          // another evaluation
+    rogue->send(other_evaluation);
+    SensorFrame old_tick = frame;
+    old_tick.tick = 3;                         // an old tick
+    rogue->send(old_tick);
+    rogue->send(IhuOutput{0, frame.evaluation, 2, 3, 1.0});   // old tick, to the bridge
+    rogue->send(IhuOutput{7, frame.evaluation, 10, 3, 1.0});  // another society
+  });
+  rogue->start();
+  evolver::Farm farm(bus, {f.robot.name});
+  farm.wait_for_societies(1);
+  EpisodeResult r = farm.run({f.request}).front();
+  if (inject) {
+    uint64_t foreign = 0, stale = 0;
+    for (const auto& u : society.units()) {
+      foreign += u->counters().foreign;
+      stale += u->counters().stale;
+      EXPECT_EQ(u->counters().ticks, 60u);
+    }
+    const std::size_t n = society.units().size();
+    const bool mesh = wiring == Wiring::kMesh;
+    // the society-7 frame at every IHU (and in the mesh the society-7 output too)
+    EXPECT_EQ(foreign, mesh ? 2 * n : n);
+    // the other-evaluation and old-tick frames at every IHU (and in the mesh the old output,
+    // at every IHU but the one it claims to come from)
+    EXPECT_EQ(stale, mesh ? 2 * n + n - 1 : 2 * n);
+    EXPECT_EQ(society.driver().ignored_samples(), 2u);
+  }
+  return r;
+}
+
+TEST(ProtocolTest, ForeignStaleAndOldSamplesAreCountedNeverUsed) {
+  Fixture f;
+  for (Wiring w : {Wiring::kRelay, Wiring::kMesh}) {
+    const EpisodeResult clean = run_once(f, w, false);
+    const EpisodeResult disturbed = run_once(f, w, true);
+    EXPECT_EQ(clean.ignored_samples, 0u);
+    EXPECT_EQ(disturbed.ignored_samples, 2u);
+    EXPECT_EQ(disturbed.fitness, clean.fitness);
+    EXPECT_EQ(disturbed.trajectory, clean.trajectory);
+    EXPECT_EQ(disturbed.trajectory_digest, clean.trajectory_digest);
+  }
+}
+
+TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {
+  Fixture f;
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, f.robot, Wiring::kRelay, 0);
+  EndpointSpec spec{"evolver", 0, {}, {Topic::kChromosome}};
+  auto endpoint = bus.open(spec, [](const Message&) {});
+  endpoint->start();
+  ChromosomePush push{0, 5, 1, NetworkKind::kFeedForward, 8, std::vector<double>(47, 0.0)};
+  endpoint->send(push);
+  bus.spin_until([] { return false; }, std::chrono::milliseconds(0));
+  EXPECT_EQ(society.units()[1]->counters().rejected, 1u);
+  EXPECT_EQ(society.units()[1]->evaluation(), 0u);
+}
+
+}  // namespace
+}  // namespace ihu
