@@ -248,6 +248,15 @@ DeviceModel ModelBuilder::device(const schema::Device& d) const {
     direction[d.axis()] = 1;
   }
   m.direction_in_com = quatRotate(link_to_com.getRotation(), direction);
+  if (d.type() == schema::Device::PROXIMITY) {
+    // rays spread evenly over the cone, the middle one (odd counts) on the axis
+    const int n = d.rays();
+    for (int r = 0; r < n; ++r) {
+      const double yaw = n == 1 ? d.yaw_rad() : d.yaw_rad() - d.cone_rad() / 2 + d.cone_rad() * r / (n - 1);
+      m.rays_in_com.push_back(
+          quatRotate(link_to_com.getRotation(), btVector3(std::cos(yaw), std::sin(yaw), 0)));
+    }
+  }
   return m;
 }
 

@@ -60,6 +60,7 @@ struct DeviceModel {
   double max_speed = 0;   // JOINT_POSITION: rad/s or m/s; 0 = unlimited
   btVector3 origin_in_com_m{0, 0, 0};  // PROXIMITY / ACCELEROMETER point, link com frame
   btVector3 direction_in_com{1, 0, 0}; // PROXIMITY ray / ACCELEROMETER axis, unit, com frame
+  std::vector<btVector3> rays_in_com;  // PROXIMITY: every ray of the cone, unit, com frame
   double range_m = 0;
 };
 

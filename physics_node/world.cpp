@@ -418,11 +418,14 @@ double World::Impl::read(std::size_t device) const {
       value = body->getJointPos(link);
       break;
     case schema::Device::PROXIMITY: {
+      // the closest hit of any ray of the cone
       const btVector3 from = body->localPosToWorld(link, d.origin_in_com_m);
-      const btVector3 to = from + body->localDirToWorld(link, d.direction_in_com) * d.range_m;
-      RayPastRobot ray(from, to, body.get());
-      world->rayTest(from, to, ray);
-      value = ray.hasHit() ? 1 - ray.m_closestHitFraction : 0;
+      for (const btVector3& direction : d.rays_in_com) {
+        const btVector3 to = from + body->localDirToWorld(link, direction) * d.range_m;
+        RayPastRobot ray(from, to, body.get());
+        world->rayTest(from, to, ray);
+        if (ray.hasHit()) value = std::max(value, 1 - ray.m_closestHitFraction);
+      }
       break;
     }
     case schema::Device::CONTACT:

@@ -88,8 +88,16 @@ void validate_device(const std::string& file, const std::string& field,
                        num(d.resolution()));
     }
   }
-  if (d.type() == schema::Device::PROXIMITY && !(d.range_m() > 0)) {
-    throw InputError(file, field + ".range_m", "must be positive", num(d.range_m()));
+  if (d.type() == schema::Device::PROXIMITY) {
+    if (!(d.range_m() > 0)) {
+      throw InputError(file, field + ".range_m", "must be positive", num(d.range_m()));
+    }
+    if (d.rays() < 1 || d.rays() > 32) {
+      throw InputError(file, field + ".rays", "must be in [1, 32]", std::to_string(d.rays()));
+    }
+    if (!(d.cone_rad() >= 0 && d.cone_rad() <= 3.14159265358979323846)) {
+      throw InputError(file, field + ".cone_rad", "must be in [0, pi]", num(d.cone_rad()));
+    }
   }
   if (d.type() == schema::Device::ACCELEROMETER && (d.axis() < 0 || d.axis() > 2)) {
     throw InputError(file, field + ".axis", "must be 0, 1 or 2", std::to_string(d.axis()));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+#include "tiny_experiment.hpp"
 
 namespace ihu {
 namespace {
@@ -100,12 +101,7 @@ TEST(BadInputTest, ConfigWithUnknownFieldOrValueOutOfRange) {
 TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
   ScratchDir dir("ihu_bad_champion");
   // evolve one tiny generation to get a well-formed champion, then damage it
-  std::string cfg = config_text();
-  cfg.replace(cfg.find("generations: 30"), 15, "generations: 1");
-  cfg.replace(cfg.find("subpopulation_size: 10"), 22, "subpopulation_size: 4");
-  cfg.replace(cfg.find("trials_per_neuron: 10"), 21, "trials_per_neuron: 1");
-  cfg.replace(cfg.find("episode_s: 20"), 13, "episode_s: 1");
-  write_text(dir / "tiny.pbtxt", cfg);
+  testing::write_tiny_experiment(dir / "tiny.pbtxt", 1, 4, 1, 1.0);
   const Outcome evolved = run("evolver_node", {"evolve", "--inprocess", "--config", (dir / "tiny.pbtxt").string(),
                                                "--run-dir", (dir / "run").string()});
   ASSERT_EQ(evolved.code, 0) << evolved.output;

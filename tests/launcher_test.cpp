@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "test_support.hpp"
+#include "tiny_experiment.hpp"
 
 namespace ihu {
 namespace {
@@ -33,14 +34,7 @@ std::vector<pid_t> pids_in(const std::string& log) {
 
 // A two-generation experiment that takes seconds.
 std::filesystem::path tiny_config(const ScratchDir& dir) {
-  std::string cfg = testing::read_text(testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt");
-  cfg.replace(cfg.find("generations: 30"), 15, "generations: 2");
-  cfg.replace(cfg.find("subpopulation_size: 10"), 22, "subpopulation_size: 4");
-  cfg.replace(cfg.find("trials_per_neuron: 10"), 21, "trials_per_neuron: 2");
-  cfg.replace(cfg.find("episode_s: 15"), 13, "episode_s: 2");
-  const auto file = dir / "tiny.pbtxt";
-  testing::write_text(file, cfg);
-  return file;
+  return testing::write_tiny_experiment(dir / "tiny.pbtxt", 2, 4, 2, 2.0);
 }
 
 TEST(LauncherTest, SocietyStartsEveryDeviceAndStopsThemByPid) {

@@ -123,6 +123,10 @@ class Child {
     if (wait(std::chrono::milliseconds(5000)) == -1000) {
       ::kill(pid_, SIGKILL);
       wait(std::chrono::milliseconds(5000));
+      // a KILLed participant leaves its shared-memory files behind
+      if (std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
+        // nothing to clean, or fastdds-tools missing: neither fails a test
+      }
     }
     return exit_code();
   }
