@@ -12,16 +12,11 @@
 #include "evolver_node/evolution.hpp"
 #include "evolver_node/experiment.hpp"
 #include "society/input_error.hpp"
+#include "society/exact_text.hpp"
 #include "society/text_proto.hpp"
 
 namespace ihu::evolver {
 namespace {
-
-std::string exact(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 // "x,y,yaw" -> three finite numbers, or InputError naming the flag.
 void parse_start(const std::string& text, EpisodeStart& episode) {
@@ -50,14 +45,14 @@ std::string json_result(const EpisodeResult& r, const std::string& robot, const 
   j << "{\"robot\":\"" << robot << "\",\"mode\":\"" << mode << "\",\"seed\":" << e.seed
     << ",\"pose\":\"" << e.pose << "\"";
   if (e.place) {
-    j << ",\"start\":{\"x_m\":" << exact(e.x_m) << ",\"y_m\":" << exact(e.y_m)
-      << ",\"yaw_rad\":" << exact(e.yaw_rad) << "}";
+    j << ",\"start\":{\"x_m\":" << exact_text(e.x_m) << ",\"y_m\":" << exact_text(e.y_m)
+      << ",\"yaw_rad\":" << exact_text(e.yaw_rad) << "}";
   }
-  j << ",\"ticks\":" << r.ticks << ",\"fitness\":" << exact(r.fitness) << ",\"trajectory_digest\":\""
+  j << ",\"ticks\":" << r.ticks << ",\"fitness\":" << exact_text(r.fitness) << ",\"trajectory_digest\":\""
     << std::hex << r.trajectory_digest << std::dec << "\",\"ignored_samples\":" << r.ignored_samples
     << ",\"measurements\":{";
   for (std::size_t i = 0; i < r.measurements.size(); ++i) {
-    j << (i ? "," : "") << "\"" << r.measurements[i].name << "\":" << exact(r.measurements[i].value);
+    j << (i ? "," : "") << "\"" << r.measurements[i].name << "\":" << exact_text(r.measurements[i].value);
   }
   j << "}}";
   return j.str();
@@ -116,11 +111,11 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
   schema::Experiment experiment = champion.champion.experiment();
   if (options.duration_s) {
     if (!(*options.duration_s > 0)) {
-      throw InputError("command line", "--duration-s", "must be positive", exact(*options.duration_s));
+      throw InputError("command line", "--duration-s", "must be positive", exact_text(*options.duration_s));
     }
     experiment.mutable_task()->set_episode_s(*options.duration_s);
   }
-  EpisodeStart episode = episode_starts(experiment, champion.robot).front();
+  EpisodeStart episode = default_episode(experiment, champion.robot);
   if (options.seed) episode.seed = *options.seed;
   if (!options.pose.empty()) {
     champion.robot.pose(options.pose);  // throws for an unknown pose
@@ -151,8 +146,8 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     std::ostringstream csv;
     csv << "tick,x_m,y_m,z_m,yaw_rad\n";
     for (std::size_t i = 0; i + 3 < result.trajectory.size() + 3 && 4 * i < result.trajectory.size(); ++i) {
-      csv << i << "," << exact(result.trajectory[4 * i]) << "," << exact(result.trajectory[4 * i + 1]) << ","
-          << exact(result.trajectory[4 * i + 2]) << "," << exact(result.trajectory[4 * i + 3]) << "\n";
+      csv << i << "," << exact_text(result.trajectory[4 * i]) << "," << exact_text(result.trajectory[4 * i + 1]) << ","
+          << exact_text(result.trajectory[4 * i + 2]) << "," << exact_text(result.trajectory[4 * i + 3]) << "\n";
     }
     write_file_atomically(options.trajectory_csv, csv.str());
   }

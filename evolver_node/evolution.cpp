@@ -9,17 +9,11 @@
 #include "evolver_node/champion.hpp"
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/svg_plot.hpp"
+#include "society/exact_text.hpp"
 #include "society/text_proto.hpp"
 
 namespace ihu::evolver {
 namespace {
-
-// Shortest text that reads back as the same double.
-std::string exact(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 void write_plot(const std::filesystem::path& file, const std::string& robot,
                 const std::vector<esp::GenerationStats>& history) {
@@ -40,7 +34,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
                         Evaluator& evaluator, const EvolutionOptions& options) {
   using Clock = std::chrono::steady_clock;
   const NetworkShape shape = network_shape(experiment, robot);
-  const std::vector<EpisodeStart> starts = episode_starts(experiment, robot);
+  std::vector<EpisodeStart> starts = generation_starts(experiment, robot, 0);
   esp::Esp esp(esp_params(experiment), shape.inputs, shape.neuron_genes(), experiment.seed());
 
   std::filesystem::create_directories(options.run_dir);
@@ -60,6 +54,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   const auto t0 = Clock::now();
   for (int g = 0; g < experiment.generations(); ++g) {
     const auto tg = Clock::now();
+    starts = generation_starts(experiment, robot, g);
     // every trial, once per start
     const auto& trials = esp.trials();
     std::vector<EvaluationRequest> requests;
@@ -91,7 +86,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     const double wall_g = std::chrono::duration<double>(Clock::now() - tg).count();
     const double episodes = static_cast<double>(results.size());
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    csv << g << "," << exact(stats.best) << "," << exact(stats.mean) << "," << exact(stats.best_ever)
+    csv << g << "," << exact_text(stats.best) << "," << exact_text(stats.mean) << "," << exact_text(stats.best_ever)
         << "," << (stats.burst ? 1 : 0) << "\n";
     csv.flush();
     timing << g << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "evolver_node/esp/rng.hpp"
 #include "society/input_error.hpp"
 #include "society/text_proto.hpp"
 #include "tasks/task.hpp"
@@ -62,6 +63,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     throw InputError(file, "task.name", std::string("does not fit robot ") + robot.name + ": " +
                      error.what(), e.task().name());
   }
+  require_range(file, "task.random_starts", e.task().random_starts(), 0, 1000);
+  require_range(file, "task.start_clearance_m", e.task().start_clearance_m(), 0.0, 100.0);
+  if (e.task().random_starts() > 0 && robot.spec.world().box_size() == 0) {
+    throw InputError(file, "task.random_starts", "needs a world with boxes to bound the region (robot " +
+                     robot.name + " has none)", str(e.task().random_starts()));
+  }
   for (int i = 0; i < e.task().start_size(); ++i) {
     const auto& s = e.task().start(i);
     const std::string field = "task.start[" + std::to_string(i) + "].pose";
@@ -112,7 +119,10 @@ uint32_t episode_ticks(const schema::Experiment& e) {
   return static_cast<uint32_t>(std::llround(e.task().episode_s() / e.control_period_s()));
 }
 
-std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const RobotDescription& robot) {
+namespace {
+
+// An episode of the experiment from the robot's default pose.
+EpisodeStart base_start(const schema::Experiment& e, const RobotDescription& robot) {
   EpisodeStart base;
   base.seed = e.seed();
   base.task = e.task().name();
@@ -120,6 +130,13 @@ std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const Robo
   base.control_period_s = e.control_period_s();
   base.substeps = e.substeps();
   base.pose = robot.default_pose_name();
+  return base;
+}
+
+}  // namespace
+
+std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const RobotDescription& robot) {
+  const EpisodeStart base = base_start(e, robot);
   std::vector<EpisodeStart> starts;
   for (const auto& s : e.task().start()) {
     EpisodeStart one = base;
@@ -133,7 +150,70 @@ std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const Robo
     }
     starts.push_back(one);
   }
-  if (starts.empty()) starts.push_back(base);
+  if (starts.empty() && e.task().random_starts() == 0) starts.push_back(base);
+  return starts;
+}
+
+EpisodeStart default_episode(const schema::Experiment& e, const RobotDescription& robot) {
+  const auto starts = episode_starts(e, robot);
+  return starts.empty() ? base_start(e, robot) : starts.front();
+}
+
+namespace {
+
+// Distance from (x, y) to a box's footprint (0 inside).
+double distance_to_box(const schema::Box& b, double x, double y) {
+  const double c = std::cos(b.yaw_rad()), s = std::sin(b.yaw_rad());
+  const double dx = x - b.centre_m().x(), dy = y - b.centre_m().y();
+  const double u = std::fabs(c * dx + s * dy) - b.size_m().x() / 2;
+  const double v = std::fabs(-s * dx + c * dy) - b.size_m().y() / 2;
+  return std::hypot(std::fmax(u, 0.0), std::fmax(v, 0.0));
+}
+
+}  // namespace
+
+std::vector<EpisodeStart> generation_starts(const schema::Experiment& e, const RobotDescription& robot,
+                                            int generation) {
+  std::vector<EpisodeStart> starts = episode_starts(e, robot);
+  const int count = e.task().random_starts();
+  if (count == 0) return starts;
+  // the region: the boxes' bounding box
+  const auto& boxes = robot.spec.world().box();
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  for (const auto& b : boxes) {
+    const double c = std::fabs(std::cos(b.yaw_rad())), s = std::fabs(std::sin(b.yaw_rad()));
+    const double hx = (c * b.size_m().x() + s * b.size_m().y()) / 2;
+    const double hy = (s * b.size_m().x() + c * b.size_m().y()) / 2;
+    lo_x = std::fmin(lo_x, b.centre_m().x() - hx);
+    hi_x = std::fmax(hi_x, b.centre_m().x() + hx);
+    lo_y = std::fmin(lo_y, b.centre_m().y() - hy);
+    hi_y = std::fmax(hi_y, b.centre_m().y() + hy);
+  }
+  // a stream of its own per generation, apart from ESP's
+  esp::Rng rng(e.seed() * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(generation) + 1);
+  const double clearance = e.task().start_clearance_m();
+  const EpisodeStart base = base_start(e, robot);
+  for (int k = 0; k < count; ++k) {
+    bool found = false;
+    for (int attempt = 0; attempt < 100000 && !found; ++attempt) {
+      const double x = rng.uniform(lo_x, hi_x), y = rng.uniform(lo_y, hi_y);
+      const double yaw = rng.uniform(-3.14159265358979323846, 3.14159265358979323846);
+      bool clear = true;
+      for (const auto& b : boxes) clear = clear && distance_to_box(b, x, y) >= clearance;
+      if (!clear) continue;
+      EpisodeStart s = base;
+      s.place = true;
+      s.x_m = x;
+      s.y_m = y;
+      s.yaw_rad = yaw;
+      starts.push_back(s);
+      found = true;
+    }
+    if (!found) {
+      throw InputError("experiment", "task.start_clearance_m",
+                       "no free start found in the world of robot " + robot.name, str(clearance));
+    }
+  }
   return starts;
 }
 

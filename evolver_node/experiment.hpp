@@ -25,7 +25,16 @@ esp::EspParams esp_params(const schema::Experiment& e);
 NetworkShape network_shape(const schema::Experiment& e, const RobotDescription& robot);
 uint32_t episode_ticks(const schema::Experiment& e);
 
-// The episode(s) one evaluation runs: one per configured start (the default pose if none).
+// The episode(s) one evaluation runs: one per configured start (the default pose if none
+// and no random starts).
 std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const RobotDescription& robot);
+
+// The first configured start, else the default pose: what `evaluate` runs unless told.
+EpisodeStart default_episode(const schema::Experiment& e, const RobotDescription& robot);
+
+// The episodes of every trial of `generation`: the configured starts, then task.random_starts
+// drawn for this generation (deterministic in the seed and the generation).
+std::vector<EpisodeStart> generation_starts(const schema::Experiment& e, const RobotDescription& robot,
+                                            int generation);
 
 }  // namespace ihu::evolver

@@ -29,7 +29,7 @@ struct Fixture {
       for (int i = 0; i < shape.weight_count(); ++i) w.push_back(rng.uniform(-6, 6));
       request.weights.push_back(w);
     }
-    request.episode = evolver::episode_starts(e, robot).front();
+    request.episode = evolver::default_episode(e, robot);
     request.episode.ticks = 60;
   }
 };

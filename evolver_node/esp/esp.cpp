@@ -47,7 +47,7 @@ void Esp::draw_trials() {
 
 std::vector<double> Esp::network_weights(const Team& team, int network) const {
   std::vector<double> w;
-  w.reserve(static_cast<std::size_t>(params_.hidden_units * genes_));
+  w.reserve(static_cast<std::size_t>(params_.hidden_units) * static_cast<std::size_t>(genes_));
   for (int h = 0; h < params_.hidden_units; ++h) {
     const int s = network * params_.hidden_units + h;
     const auto& n = neuron(s, team.neuron[static_cast<std::size_t>(s)]);
