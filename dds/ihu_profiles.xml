@@ -2,8 +2,10 @@
 <!-- QoS of the IHU society (Fast DDS 2.9). Loaded explicitly by every node (dds/dds_fabric.cpp);
      the code starts from these profiles and never from hard-coded QoS copies.
      Traps avoided (shared/reference/fastdds.md): explicit reliability and durability on both
-     sides; transports pinned to loopback unless IHU_DDS_PARTICIPANT=ihu_participant_lan; unkeyed
-     types (topics are partitioned per society), so max_instances does not bite. -->
+     sides; transports pinned to shared memory unless IHU_DDS_PARTICIPANT=ihu_participant_lan;
+     unkeyed types (topics are partitioned per society), so max_instances does not bite.
+     The tick-path topics (frame, output) use data-sharing when both ends share memory, with
+     equal writer and reader depths as data-sharing wants; the rest keeps it off. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -22,12 +24,12 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- one host, traffic on loopback and shared memory only -->
+    <!-- one host: shared memory only (nothing leaves the host; SHM alone beat SHM + UDP loopback
+         by 1.4x in ticks/s here, docs/performance.md) -->
     <participant profile_name="ihu_participant">
       <rtps>
         <userTransports>
           <transport_id>ihu_shm</transport_id>
-          <transport_id>ihu_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -67,45 +69,45 @@
 
     <data_writer profile_name="ihu_frame_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>OFF</kind></data_sharing>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="ihu_frame_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
 
     <data_writer profile_name="ihu_output_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>OFF</kind></data_sharing>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="ihu_output_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
 

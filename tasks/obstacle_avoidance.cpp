@@ -24,7 +24,7 @@ ObstacleAvoidance::ObstacleAvoidance(const std::vector<DeviceInfo>& devices) : d
 }
 
 double ObstacleAvoidance::phi(double left, double right, double top_speed, double proximity) {
-  const double v = (std::fabs(left) + std::fabs(right)) / (2 * top_speed);
+  const double v = std::fmax(0.0, (left + right) / (2 * top_speed));
   const double dv = std::fmin(std::fabs(left - right) / (2 * top_speed), 1.0);
   return v * (1 - std::sqrt(dv)) * (1 - proximity);
 }

@@ -1,10 +1,14 @@
 #pragma once
 // Obstacle avoidance with the fitness of Floreano & Mondada (1994), averaged over ticks:
 //   phi = V * (1 - sqrt(dV)) * (1 - i)
-// V: mean absolute wheel speed target / top speed; dV: |left - right| / (max - min) of the
-// signed targets; i: the highest proximity reading, normalised to [0, 1], and 1 in a tick in
-// which the robot touched an obstacle (an infrared sensor reads its maximum when touching;
-// without this a robot with front sensors only earns full marks reversing into a wall).
+// V: the mean of the two signed wheel speed targets / top speed, counted forward only
+// (max(0, .)); dV: |left - right| / (max - min) of the signed targets; i: the highest
+// proximity reading, normalised to [0, 1], and 1 in a tick in which the robot touched an
+// obstacle. Two departures from the 1994 formula (where V is the mean absolute speed), both
+// because this robot has forward sensors only (the Khepera had rear ones too): reversing is
+// blind, so it earns nothing; and a touch reads as the maximum, as an infrared sensor does
+// when touching. With the literal formula evolution finds controllers that reverse into
+// walls (docs/results.md).
 // Needs exactly two JOINT_VELOCITY actuators (left first) and at least one PROXIMITY sensor.
 
 #include "tasks/task.hpp"

@@ -28,7 +28,8 @@ TickRecord tick(double left_ir, double right_ir, double left, double right, bool
 
 TEST(ObstacleAvoidanceTest, PhiRewardsFastStraightAndClear) {
   EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(10, 10, 10, 0), 1.0);
-  EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(-10, -10, 10, 0), 1.0);   // |speed|, as published
+  EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(-10, -10, 10, 0), 0.0);   // reversing is blind
+  EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(-10, 0, 10, 0), 0.0);
   EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(10, -10, 10, 0), 0.0);    // spinning in place
   EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(0, 0, 10, 0), 0.0);       // standing still
   EXPECT_DOUBLE_EQ(ObstacleAvoidance::phi(10, 0, 10, 0), 0.5 * (1 - std::sqrt(0.5)));
@@ -39,7 +40,7 @@ TEST(ObstacleAvoidanceTest, FitnessIsTheMeanOverTicksAndATouchReadsAsOne) {
   auto task = make_task(kObstacleAvoidance, wheeled());
   task->on_tick(tick(0, 0, 10, 10));           // 1
   task->on_tick(tick(0.5, 0.2, 10, 10));       // 0.5: the highest reading counts
-  task->on_tick(tick(0, 0, -10, -10, true));   // 0: touching
+  task->on_tick(tick(0, 0, 10, 10, true));     // 0: touching
   task->on_tick(tick(0, 0, 10, 0));            // 0.5 * (1 - sqrt(0.5))
   EXPECT_DOUBLE_EQ(task->finish().fitness, (1 + 0.5 + 0 + 0.5 * (1 - std::sqrt(0.5))) / 4);
 }
