@@ -134,14 +134,24 @@ void BridgeDriver::try_begin() {
 }
 
 void BridgeDriver::send_frame() {
-  SensorFrame f;
-  f.society = society_;
-  f.evaluation = start_->evaluation;
-  f.tick = tick_;
-  bridge_.read_devices(raw_);
-  f.sensors = raw_;
-  if (wiring_ == Wiring::kRelay) f.outputs = previous_;
-  endpoint_->send(f);
+  frame_.society = society_;
+  frame_.evaluation = start_->evaluation;
+  frame_.tick = tick_;
+  bridge_.read_devices(frame_.sensors);
+  if (wiring_ == Wiring::kRelay) {
+    frame_.outputs = previous_;
+  } else {
+    frame_.outputs.clear();
+  }
+  progress_ = std::chrono::steady_clock::now();
+  endpoint_->send(frame_);
+}
+
+void BridgeDriver::on_idle(std::chrono::steady_clock::time_point now) {
+  if (!running_ || now - progress_ < stall_timeout_) return;
+  ++resent_frames_;
+  progress_ = now;
+  endpoint_->send(frame_);
 }
 
 void BridgeDriver::on_output(const IhuOutput& o) {
@@ -152,6 +162,7 @@ void BridgeDriver::on_output(const IhuOutput& o) {
   }
   have_output_[o.device] = 1;
   outputs_[o.device] = o.value;
+  progress_ = std::chrono::steady_clock::now();
   if (++output_count_ < n_) return;
 
   // every IHU has spoken: actuate and advance one control period

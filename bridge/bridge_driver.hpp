@@ -6,7 +6,11 @@
 //   every IHU; turn actuator outputs into commands; advance the bridge one control period;
 //   then send EpisodeResult(E) with the task's fitness and the episode's measurements.
 // Samples of another society, evaluation or tick are dropped and counted (ignored_samples).
+// Recovery: the tick topics may be best-effort. If a tick makes no progress for
+// `stall_timeout`, on_idle() sends its frame again; IHUs answer a repeated frame with their
+// last outputs (IhuUnit), so one lost sample costs a timeout, not the episode.
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -28,6 +32,10 @@ class BridgeDriver {
   // Attaches the endpoint and announces the robot.
   void attach(Endpoint* endpoint);
   void on_message(const Message& message);
+  // Call now and then (every few ms) from the node's loop: re-sends a stalled frame.
+  void on_idle(std::chrono::steady_clock::time_point now);
+  void set_stall_timeout(std::chrono::milliseconds t) { stall_timeout_ = t; }
+  uint64_t resent_frames() const { return resent_frames_; }
 
   bool complete() const { return complete_; }
   uint64_t ignored_samples() const { return ignored_; }
@@ -61,12 +69,16 @@ class BridgeDriver {
   std::vector<char> have_output_;
   std::size_t output_count_ = 0;
   std::vector<double> previous_;          // o(tick_-1)
-  std::vector<double> raw_;
   std::vector<int> commands_;
   TickRecord record_;
   EpisodeResult result_;                  // being built / last sent
   struct Odometry;
   std::unique_ptr<Odometry> odometry_;
+
+  SensorFrame frame_;                     // the frame of tick_, as sent
+  std::chrono::steady_clock::time_point progress_;  // when frame_ was last sent
+  std::chrono::milliseconds stall_timeout_{50};
+  uint64_t resent_frames_ = 0;
 
   uint64_t ignored_ = 0;
   uint64_t episodes_ = 0;

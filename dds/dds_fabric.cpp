@@ -76,6 +76,7 @@ int default_domain() {
 
 struct DdsFabric::Impl {
   fdds::DomainParticipant* participant = nullptr;
+  std::string participant_profile;  // "<it>_<topic>_writer" overrides "ihu_<topic>_writer"
   std::array<fdds::Topic*, kTopicCount> topics{};
   SerialExecutor executor;
   std::atomic<uint64_t> next_id{1};
@@ -150,7 +151,8 @@ class DdsEndpoint : public Endpoint {
       fdds::Publisher* pub = publisher(partition_of(t, spec.society));
       fdds::DataWriterQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_writer";
-      if (pub->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      if (pub->get_datawriter_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
+          pub->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("DDS profile " + profile + " missing");
       }
       writers_[static_cast<std::size_t>(t)] = pub->create_datawriter(fabric_.topic(t), qos);
@@ -160,7 +162,8 @@ class DdsEndpoint : public Endpoint {
       fdds::Subscriber* sub = subscriber(partition_of(t, spec.society));
       fdds::DataReaderQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_reader";
-      if (sub->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      if (sub->get_datareader_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
+          sub->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("DDS profile " + profile + " missing");
       }
       auto& l = listeners_[static_cast<std::size_t>(t)];
@@ -226,6 +229,11 @@ class DdsEndpoint : public Endpoint {
   }
 
  private:
+  // "ihu_frame_writer" -> "<participant profile>_frame_writer"
+  std::string override_of(const std::string& profile) const {
+    return fabric_.participant_profile + profile.substr(3);
+  }
+
   static const char* profile_stem(Topic t) {
     const char* stem = "";
     with_topic(t, [&](auto c) { stem = Wire<decltype(c)::value>::kProfile; });
@@ -281,6 +289,7 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
     throw std::runtime_error(file.string() + ": participant profile '" + profile + "' missing");
   }
   qos.name(options.name);
+  impl_->participant_profile = profile;
   impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
   if (impl_->participant == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " +

@@ -4,8 +4,12 @@
      Traps avoided (shared/reference/fastdds.md): explicit reliability and durability on both
      sides; transports pinned to shared memory unless IHU_DDS_PARTICIPANT=ihu_participant_lan;
      unkeyed types (topics are partitioned per society), so max_instances does not bite.
-     The tick-path topics (frame, output) use data-sharing when both ends share memory, with
-     equal writer and reader depths as data-sharing wants; the rest keeps it off. -->
+     The tick-path topics (frame, output) are best-effort with data-sharing when both ends
+     share memory (equal writer and reader depths, as data-sharing wants): reliable costs 2x
+     here, and the lockstep protocol recovers a lost sample itself by repeating the tick
+     (bridge/bridge_driver.hpp). Across hosts (profile ihu_participant_lan) they are reliable:
+     a profile named "<participant profile>_<topic>_<role>" overrides "ihu_<topic>_<role>".
+     The other topics are reliable everywhere. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -72,10 +76,21 @@
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_writer profile_name="ihu_participant_lan_frame_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="ihu_frame_reader">
@@ -83,9 +98,19 @@
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="ihu_participant_lan_frame_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -94,10 +119,21 @@
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_writer profile_name="ihu_participant_lan_output_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="ihu_output_reader">
@@ -105,9 +141,19 @@
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="ihu_participant_lan_output_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

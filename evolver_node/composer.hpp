@@ -19,6 +19,7 @@ class InProcessSociety {
   ~InProcessSociety();
 
   const BridgeDriver& driver() const { return *driver_; }
+  BridgeDriver& driver() { return *driver_; }
   const std::vector<std::unique_ptr<IhuUnit>>& units() const { return units_; }
 
  private:

@@ -23,7 +23,8 @@ std::string IhuApp::summary() {
         const IhuCounters& c = unit_.counters();
         line = "ihu " + options_.device + " (index " + std::to_string(unit_.device_index()) +
                ", society " + std::to_string(options_.society) + "): ticks " +
-               std::to_string(c.ticks) + ", dropped foreign " + std::to_string(c.foreign) +
+               std::to_string(c.ticks) + ", re-sent " + std::to_string(c.resent) +
+               ", dropped foreign " + std::to_string(c.foreign) +
                ", stale " + std::to_string(c.stale) + ", rejected chromosomes " +
                std::to_string(c.rejected);
         return true;

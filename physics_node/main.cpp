@@ -51,7 +51,10 @@ int main(int argc, char** argv) {
     std::cout << "physics_node " << robot_name << ": society " << society << ", " << wiring
               << " wiring, " << bridge.devices().size() << " IHUs, domain " << domain << std::endl;
     bool announced = false;
-    while (!shutdown.wait_for(std::chrono::milliseconds(200))) {
+    // wake every 10 ms: a stalled tick (a lost best-effort sample) is re-sent from here
+    while (!shutdown.wait_for(std::chrono::milliseconds(10))) {
+      fabric.spin_until([&] { driver.on_idle(std::chrono::steady_clock::now()); return true; },
+                        std::chrono::milliseconds(0));
       if (!announced && fabric.spin_until([&] { return driver.complete(); }, std::chrono::milliseconds(0))) {
         announced = true;
         std::cout << "physics_node: all " << bridge.devices().size() << " IHUs up" << std::endl;
@@ -59,7 +62,7 @@ int main(int argc, char** argv) {
     }
     fabric.spin_until([&] {
       std::cout << "physics_node: " << driver.episodes() << " episodes, " << driver.ignored_samples()
-                << " samples ignored" << std::endl;
+                << " samples ignored, " << driver.resent_frames() << " stalled frames re-sent" << std::endl;
       return true;
     }, std::chrono::milliseconds(0));
     return 0;

@@ -108,6 +108,17 @@ void IhuUnit::on_chromosome(const ChromosomePush& c) {
 
 void IhuUnit::on_frame(const SensorFrame& f) {
   if (!current(f.society, f.evaluation)) return;
+  if (f.tick < tick_ && f.tick + 2 >= tick_) {
+    // a repeated frame: something of that tick was lost; say it again
+    if (f.tick > 0) resend(f.tick - 1);
+    resend(f.tick);
+    return;
+  }
+  if (f.tick == tick_ && frame_) {
+    // the frame again while we wait for peers: they may miss our last output
+    if (tick_ > 0) resend(tick_ - 1);
+    return;
+  }
   if (f.tick != tick_ || f.sensors.size() != devices_.size() ||
       (wiring_ == Wiring::kRelay && f.outputs.size() != devices_.size())) {
     ++counters_.stale;
@@ -144,6 +155,12 @@ void IhuUnit::on_output(const IhuOutput& o) {
   try_compute();
 }
 
+void IhuUnit::resend(uint32_t tick) {
+  if (tick >= tick_) return;
+  ++counters_.resent;
+  endpoint_->send(IhuOutput{society_, evaluation_, tick, static_cast<uint16_t>(index_), sent_[tick % 2]});
+}
+
 void IhuUnit::try_compute() {
   if (!frame_) return;
   const std::size_t n = devices_.size();
@@ -164,6 +181,7 @@ void IhuUnit::try_compute() {
   const double value = quantise_output(device, network_.activate(input_));
 
   const uint32_t tick = tick_;
+  sent_[tick % 2] = value;
   // advance before sending: a synchronous transport may deliver the next tick re-entrantly
   ++tick_;
   ++counters_.ticks;

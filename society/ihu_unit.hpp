@@ -6,6 +6,9 @@
 // Inputs per tick: the bridge's SensorFrame(t) and, in the mesh wiring, every other IHU's
 // IhuOutput(t-1); in the relay wiring the frame carries o(t-1). o(-1) = 0 for every IHU.
 // Samples of another society, another evaluation or an old tick are dropped and counted.
+// Recovery: the tick topics may be best-effort. A frame repeated for a tick this IHU has
+// already computed means a sample was lost; the IHU re-sends its outputs of that tick and the
+// one before (from a two-tick cache), so the bridge and the peers can complete the tick.
 
 #include <cstdint>
 #include <optional>
@@ -23,6 +26,7 @@ struct IhuCounters {
   uint64_t stale = 0;            // another evaluation, or an old / future tick
   uint64_t rejected = 0;         // a chromosome of the wrong shape
   uint64_t ticks = 0;            // outputs computed
+  uint64_t resent = 0;           // outputs sent again for a repeated frame
 };
 
 class IhuUnit {
@@ -47,6 +51,7 @@ class IhuUnit {
   void on_output(const IhuOutput& o);
   bool current(uint32_t society, uint64_t evaluation);
   void try_compute();
+  void resend(uint32_t tick);
 
   uint32_t society_;
   std::string robot_;
@@ -71,6 +76,8 @@ class IhuUnit {
   std::vector<char> have_next_;
   int next_count_ = 0;
 
+  // the last two outputs sent, for a repeated frame: [tick % 2]
+  double sent_[2] = {0, 0};
   IhuCounters counters_;
   std::string fatal_error_;
 };

@@ -38,6 +38,7 @@ class InProcessBus::BusEndpoint : public Endpoint {
     return contains(spec_.hears, topic) && (topic == Topic::kManifest || society == spec_.society);
   }
   void deliver(const Message& m) { receiver_(m); }
+  const std::string& name() const { return spec_.name; }
   uint32_t society() const { return spec_.society; }
 
  private:
@@ -92,6 +93,10 @@ bool InProcessBus::spin_until(const std::function<bool()>& done, std::chrono::mi
     queue_.pop_front();
     ++deliveries_;
     if (d.to != nullptr) {
+      if (drop_ && drop_(*d.message, d.to->name())) {
+        ++dropped_;
+        continue;
+      }
       d.to->deliver(*d.message);
     } else {
       d.task();

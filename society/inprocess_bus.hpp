@@ -22,6 +22,10 @@ class InProcessBus : public Fabric {
 
   // Deliveries made since construction.
   uint64_t deliveries() const { return deliveries_; }
+  // Fault injection for tests: a delivery for which `drop(message, receiver name)` holds is
+  // lost, as a best-effort sample can be.
+  void set_drop(std::function<bool(const Message&, const std::string&)> drop) { drop_ = std::move(drop); }
+  uint64_t dropped() const { return dropped_; }
 
  private:
   class BusEndpoint;
@@ -39,6 +43,8 @@ class InProcessBus : public Fabric {
   // last durable sample per (writer, topic)
   std::map<std::pair<BusEndpoint*, int>, std::shared_ptr<const Message>> durable_;
   uint64_t deliveries_ = 0;
+  uint64_t dropped_ = 0;
+  std::function<bool(const Message&, const std::string&)> drop_;
 };
 
 }  // namespace ihu

@@ -8,6 +8,9 @@
 #include "evolver_node/esp/rng.hpp"
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/farm.hpp"
+
+#include <optional>
+#include <set>
 #include "test_support.hpp"
 
 namespace ihu {
@@ -107,6 +110,75 @@ TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {
   bus.spin_until([] { return false; }, std::chrono::milliseconds(0));
   EXPECT_EQ(society.units()[1]->counters().rejected, 1u);
   EXPECT_EQ(society.units()[1]->evaluation(), 0u);
+}
+
+}  // namespace
+}  // namespace ihu
+
+namespace ihu {
+namespace {
+
+// Runs one episode by hand (no farm), losing the samples `drop` picks; when the bus falls
+// idle the bridge's stall timer fires, as the physics node's loop would fire it.
+EpisodeResult run_lossy(const Fixture& f, Wiring wiring,
+                        std::function<bool(const Message&, const std::string&)> drop,
+                        uint64_t* resent_frames) {
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, f.robot, wiring, 0);
+  std::optional<EpisodeResult> result;
+  EndpointSpec spec{"evolver", 0, {Topic::kEpisodeResult}, {Topic::kChromosome, Topic::kEpisodeStart}};
+  auto evolver = bus.open(spec, [&](const Message& m) { result = std::get<EpisodeResult>(m); });
+  evolver->start();
+  bus.spin_until([] { return false; }, std::chrono::milliseconds(0));  // start-up
+  bus.set_drop(std::move(drop));
+  for (std::size_t d = 0; d < f.request.weights.size(); ++d) {
+    evolver->send(ChromosomePush{0, 77, static_cast<uint16_t>(d), f.request.kind, f.request.hidden,
+                                 f.request.weights[d]});
+  }
+  EpisodeStart start = f.request.episode;
+  start.evaluation = 77;
+  evolver->send(start);
+  auto clock = std::chrono::steady_clock::now();
+  for (int stalls = 0; !result && stalls < 100; ++stalls) {
+    bus.spin_until([&] { return result.has_value(); }, std::chrono::milliseconds(0));
+    clock += std::chrono::seconds(1);
+    society.driver().on_idle(clock);
+  }
+  *resent_frames = society.driver().resent_frames();
+  EXPECT_TRUE(result.has_value());
+  return result.value_or(EpisodeResult{});
+}
+
+TEST(ProtocolTest, LostSamplesAreRecoveredByRepeatingTheTick) {
+  Fixture f;
+  for (Wiring w : {Wiring::kRelay, Wiring::kMesh}) {
+    uint64_t resent = 0;
+    const EpisodeResult clean = run_lossy(f, w, nullptr, &resent);
+    EXPECT_EQ(resent, 0u);
+    // lose: an output to the bridge, a frame to one IHU, and (mesh) an output to one peer
+    // (only the first copy: a repeat gets through)
+    int lost = 0;
+    std::set<int> done;
+    const EpisodeResult lossy = run_lossy(
+        f, w,
+        [&](const Message& m, const std::string& to) {
+          const auto* o = std::get_if<IhuOutput>(&m);
+          const auto* fr = std::get_if<SensorFrame>(&m);
+          int which = 0;
+          if (o && o->tick == 7 && o->device == 2 && to.rfind("bridge", 0) == 0) which = 1;
+          if (fr && fr->tick == 12 && to == "ihu:right_ir") which = 2;
+          if (o && o->tick == 20 && o->device == 0 && to == "ihu:right_wheel") which = 3;
+          if (which == 0 || !done.insert(which).second) return false;
+          ++lost;
+          return true;
+        },
+        &resent);
+    EXPECT_EQ(lost, w == Wiring::kMesh ? 3 : 2);
+    EXPECT_EQ(resent, static_cast<uint64_t>(lost));
+    EXPECT_EQ(lossy.fitness, clean.fitness);
+    EXPECT_EQ(lossy.trajectory, clean.trajectory);
+    EXPECT_EQ(lossy.trajectory_digest, clean.trajectory_digest);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,88 @@
+// The QoS the society runs with is the XML's (dds/ihu_profiles.xml), read the way the fabric
+// reads it, and the fabric works end to end on a private domain.
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
+#include "dds/dds_fabric.hpp"
+#include "test_support.hpp"
+
+namespace ihu::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+TEST(DdsProfilesTest, TheXmlSetsReliabilityDurabilityHistoryAndTransports) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(default_profiles_file().string()), ReturnCode_t::RETCODE_OK);
+  fdds::DomainParticipantQos pq;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("ihu_participant", pq), ReturnCode_t::RETCODE_OK);
+  EXPECT_FALSE(pq.transport().use_builtin_transports);  // nothing leaves the host
+  EXPECT_EQ(pq.transport().user_transports.size(), 1u);
+
+  auto* p = factory->create_participant(testing::private_domain(), pq);
+  ASSERT_NE(p, nullptr);
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  auto* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos w;
+  fdds::DataReaderQos r;
+
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_manifest_writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  ASSERT_EQ(sub->get_datareader_qos_from_profile("ihu_manifest_reader", r), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(r.history().depth, 64);
+
+  // the tick path: best-effort with data-sharing on one host, reliable across hosts
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_frame_writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(w.data_sharing().kind(), fdds::AUTO);
+  EXPECT_EQ(w.history().depth, 16);
+  ASSERT_EQ(sub->get_datareader_qos_from_profile("ihu_output_reader", r), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(r.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(r.history().depth, 16);
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_participant_lan_frame_writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
+
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_chromosome_writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(w.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(w.history().depth, 128);
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+}
+
+TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
+  DdsFabric a({testing::private_domain(), {}, {}, "a"});
+  DdsFabric b({testing::private_domain(), {}, {}, "b"});
+  int heard = 0;
+  auto reader = b.open({"reader", 4, {Topic::kOutput}, {}}, [&](const Message& m) {
+    if (std::get<IhuOutput>(m).value == 0.25) ++heard;
+  });
+  reader->start();
+  auto writer = a.open({"writer", 4, {}, {Topic::kOutput}}, [](const Message&) {});
+  writer->start();
+  ASSERT_TRUE(a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
+                           std::chrono::milliseconds(10000)));
+  writer->send(IhuOutput{4, 1, 0, 0, 0.25});
+  EXPECT_TRUE(b.spin_until([&] { return heard == 1; }, std::chrono::milliseconds(5000)));
+  // another society's partition never reaches this reader
+  auto other = a.open({"other", 5, {}, {Topic::kOutput}}, [](const Message&) {});
+  other->start();
+  other->send(IhuOutput{5, 1, 0, 0, 0.25});
+  b.spin_until([] { return false; }, std::chrono::milliseconds(300));
+  EXPECT_EQ(other->matched_readers(Topic::kOutput), 0);
+  b.spin_until([&] { return true; }, std::chrono::milliseconds(0));
+  EXPECT_EQ(heard, 1);
+}
+
+}  // namespace
+}  // namespace ihu::dds
