@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The main job: bootstrap, build, then evolve obstacle avoidance on the two-wheeled robot over
-# real DDS processes (one society: bridge + 4 ihu_node + evolver), then try the champion from
-# a start pose never used in evolution for 60 s of simulated time.
+# real DDS processes (two societies, each a physics bridge + 4 ihu_node, and the evolver; two
+# societies are twice as fast as one on two cores, docs/performance.md), then try the
+# champion from a start pose never used in evolution for 60 s of simulated time.
 #   run.sh [--run-dir DIR] [--societies K] [--wiring mesh|relay]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-run_dir=$root/runs/main_$(date +%Y%m%d_%H%M%S) societies=1 wiring=relay
+run_dir=$root/runs/main_$(date +%Y%m%d_%H%M%S) societies=2 wiring=relay
 while [ $# -gt 0 ]; do
   case $1 in
     --run-dir) run_dir=$2; shift 2 ;;
@@ -16,7 +17,7 @@ while [ $# -gt 0 ]; do
 done
 "$root/launch_scripts/build.sh"
 config=$root/experiments/two_wheeled_avoid.pbtxt
-echo "run.sh: evolving obstacle avoidance ($config) over Fast DDS, $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo ies)"
+echo "run.sh: evolving obstacle avoidance ($config) over Fast DDS, $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo ies); about 7 minutes on 2 cores"
 "$root/launch_scripts/evolve.sh" --config "$config" --societies "$societies" --wiring "$wiring" --run-dir "$run_dir"
 
 echo "run.sh: the champion from pose 'elsewhere' (never used in evolution), 60 s simulated, in-process:"

@@ -17,3 +17,4 @@ ihu_add_test(launcher_test SOURCES launcher_test.cpp LIBS ihu::society TIMEOUT 4
 ihu_add_test(experiment_test SOURCES experiment_test.cpp LIBS ihu::evolver)
 ihu_add_test(obstacle_avoidance_test SOURCES obstacle_avoidance_test.cpp LIBS ihu::tasks)
 ihu_add_test(dds_profiles_test SOURCES dds_profiles_test.cpp LIBS ihu::dds fastrtps)
+ihu_add_test(champion_test SOURCES champion_test.cpp LIBS ihu::composer)
