@@ -6,11 +6,11 @@
 #   - start-up: from spawning the bridge, the IHUs and the evolver until the result of a
 #     one-tick episode;
 #   - resident (VmRSS) and proportional (Pss) memory of one ihu_node after an episode.
-#   bench/society_bench.sh [--robot two_wheeled] [--champion FILE] [--short-s 5] [--long-s 45]
+#   bench/society_bench.sh [--robot two_wheeled] [--champion FILE] [--short-s 10] [--long-s 310]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$root/launch_scripts/lib.sh"
-robot=two_wheeled champion="" short_s=5 long_s=45 domain=${IHU_DOMAIN:-91}
+robot=two_wheeled champion="" short_s=10 long_s=310 domain=${IHU_DOMAIN:-91}
 while [ $# -gt 0 ]; do
   case $1 in
     --robot) robot=$2; shift 2 ;;
@@ -24,10 +24,8 @@ ihu_need_binaries
 work=$(mktemp -d)
 trap 'ihu_stop_children; rm -rf "$work"' EXIT INT TERM
 if [ -z "$champion" ]; then
-  # a one-generation champion of the robot's experiment, as a workload
-  config=$root/experiments/${robot}_avoid.pbtxt
-  "$IHU_BIN/evolver_node" evolve --inprocess --config "$config" --run-dir "$work/seed" --generations 1 >/dev/null 2>&1
-  champion=$work/seed/champion.pbtxt
+  # the robot's shipped champion, as a workload
+  champion=$(ls "$root/robots/$robot/champions/"*.pbtxt | head -n 1)
 fi
 now() { date +%s.%N; }
 period=$(sed -n 's/^[[:space:]]*control_period_s: *\([0-9.]*\).*/\1/p' "$champion" | head -n 1)
@@ -35,14 +33,14 @@ period=$(sed -n 's/^[[:space:]]*control_period_s: *\([0-9.]*\).*/\1/p' "$champio
 # ticks/s of one episode pair; "$@" selects the transport (in-process flags or none)
 rate() {
   local t0 t1 t2
-  t0=$(now); "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$short_s" "$@" >/dev/null 2>&1
-  t1=$(now); "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$long_s" "$@" >/dev/null 2>&1
+  t0=$(now); "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$short_s" "$@" >"$work/short.json" 2>"$work/short.err" || { cat "$work/short.err" >&2; exit 1; }
+  t1=$(now); "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$long_s" "$@" >"$work/long.json" 2>"$work/long.err" || { cat "$work/long.err" >&2; exit 1; }
   t2=$(now)
   awk -v a="$t0" -v b="$t1" -v c="$t2" -v s="$short_s" -v l="$long_s" -v p="$period" \
     'BEGIN { printf "%.0f", (l - s) / p / ((c - b) - (b - a)) }'
 }
 
-echo "robot $robot, control period $period s, episodes of $short_s s and $long_s s"
+echo "robot $robot, champion $champion, control period $period s, episodes of $short_s s and $long_s s"
 echo "in-process relay: $(rate --inprocess --wiring relay) ticks/s"
 echo "in-process mesh:  $(rate --inprocess --wiring mesh) ticks/s"
 for wiring in relay mesh; do

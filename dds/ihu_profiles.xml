@@ -18,11 +18,6 @@
         <type>SHM</type>
       </transport_descriptor>
       <transport_descriptor>
-        <transport_id>ihu_udp_loopback</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-      </transport_descriptor>
-      <transport_descriptor>
         <transport_id>ihu_udp_lan</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "evolver_node/composer.hpp"
 #include "evolver_node/evolution.hpp"
 #include "evolver_node/experiment.hpp"
+#include "evolver_node/svg_plot.hpp"
 #include "society/input_error.hpp"
 #include "society/exact_text.hpp"
 #include "society/text_proto.hpp"
@@ -145,11 +147,27 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
   if (!options.trajectory_csv.empty()) {
     std::ostringstream csv;
     csv << "tick,x_m,y_m,z_m,yaw_rad\n";
-    for (std::size_t i = 0; i + 3 < result.trajectory.size() + 3 && 4 * i < result.trajectory.size(); ++i) {
+    for (std::size_t i = 0; 4 * i + 3 < result.trajectory.size(); ++i) {
       csv << i << "," << exact_text(result.trajectory[4 * i]) << "," << exact_text(result.trajectory[4 * i + 1]) << ","
           << exact_text(result.trajectory[4 * i + 2]) << "," << exact_text(result.trajectory[4 * i + 3]) << "\n";
     }
     write_file_atomically(options.trajectory_csv, csv.str());
+  }
+  if (!options.trajectory_svg.empty()) {
+    std::vector<TopViewBox> boxes;
+    for (const auto& b : champion.robot.spec.world().box()) {
+      boxes.push_back({b.centre_m().x(), b.centre_m().y(), b.size_m().x(), b.size_m().y(), b.yaw_rad()});
+    }
+    std::vector<std::pair<double, double>> path;
+    for (std::size_t i = 0; 4 * i + 1 < result.trajectory.size(); ++i) {
+      path.emplace_back(result.trajectory[4 * i], result.trajectory[4 * i + 1]);
+    }
+    std::ostringstream title;
+    title << champion.robot.name << " from " << (episode.place ? "(" + exact_text(episode.x_m) + ", " + exact_text(episode.y_m) + ")" : episode.pose)
+          << ": " << std::fixed << std::setprecision(2) << result.measurement("distance_m") << " m in "
+          << result.measurement("time_s") << " s, " << std::setprecision(0)
+          << result.measurement("obstacle_contact_ticks") << " ticks touching";
+    write_file_atomically(options.trajectory_svg, top_view_svg(title.str(), boxes, path));
   }
   out << json_result(result, champion.robot.name, mode, episode) << std::endl;
   return 0;

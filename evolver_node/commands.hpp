@@ -28,6 +28,7 @@ struct EvaluateOptions {
   std::string pose;                 // a named pose of the robot
   std::optional<double> duration_s;
   std::filesystem::path trajectory_csv;
+  std::filesystem::path trajectory_svg;  // top view of the world and the path
 };
 
 // Both return the process exit code; they throw InputError for bad input.

@@ -10,13 +10,12 @@
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/svg_plot.hpp"
 #include "society/exact_text.hpp"
+#include "society/input_error.hpp"
 #include "society/text_proto.hpp"
 
 namespace ihu::evolver {
-namespace {
-
-void write_plot(const std::filesystem::path& file, const std::string& robot,
-                const std::vector<esp::GenerationStats>& history) {
+void write_fitness_plot(const std::filesystem::path& file, const std::string& robot,
+                        const std::vector<esp::GenerationStats>& history) {
   PlotSeries best{"best of generation", "#1f77b4", {}};
   PlotSeries mean{"mean of generation", "#999999", {}};
   PlotSeries ever{"best so far", "#d62728", {}};
@@ -28,7 +27,22 @@ void write_plot(const std::filesystem::path& file, const std::string& robot,
   write_file_atomically(file, line_plot_svg("ESP on " + robot, "generation", "fitness", {best, mean, ever}));
 }
 
-}  // namespace
+std::vector<esp::GenerationStats> read_generations_csv(const std::filesystem::path& file) {
+  std::istringstream in(read_file(file));
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<esp::GenerationStats> history;
+  for (int row = 2; std::getline(in, line); ++row) {
+    esp::GenerationStats g;
+    int burst = 0;
+    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%d", &g.generation, &g.best, &g.mean, &g.best_ever, &burst) != 5) {
+      throw InputError(file.string(), "line " + std::to_string(row), "not generation,best,mean,best_ever,burst", line);
+    }
+    g.burst = burst != 0;
+    history.push_back(g);
+  }
+  return history;
+}
 
 EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescription& robot,
                         Evaluator& evaluator, const EvolutionOptions& options) {
@@ -91,7 +105,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     csv.flush();
     timing << g << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
     timing.flush();
-    write_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
+    write_fitness_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
     out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::fixed
         << std::setprecision(4) << "  best " << stats.best << "  mean " << stats.mean
         << "  best-ever " << stats.best_ever << std::setprecision(1) << "  evals/s "

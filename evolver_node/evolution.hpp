@@ -50,6 +50,12 @@ struct EvolutionSummary {
   std::vector<esp::GenerationStats> history;
 };
 
+// Writes the fitness plot of a run from its per-generation history.
+void write_fitness_plot(const std::filesystem::path& file, const std::string& robot,
+                        const std::vector<esp::GenerationStats>& history);
+// Reads a run directory's generations.csv; throws InputError for a malformed file.
+std::vector<esp::GenerationStats> read_generations_csv(const std::filesystem::path& file);
+
 EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescription& robot,
                         Evaluator& evaluator, const EvolutionOptions& options);
 

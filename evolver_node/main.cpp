@@ -7,6 +7,7 @@
 
 #include "dds/dds_fabric.hpp"
 #include "evolver_node/commands.hpp"
+#include "evolver_node/evolution.hpp"
 #include "society/input_error.hpp"
 
 int main(int argc, char** argv) {
@@ -35,9 +36,20 @@ int main(int argc, char** argv) {
   v->add_option("--pose", evaluate.pose, "named start pose of the robot");
   v->add_option("--duration-s", evaluate.duration_s, "episode length in simulated seconds");
   v->add_option("--trajectory-csv", evaluate.trajectory_csv, "write the base trajectory here");
+  v->add_option("--trajectory-svg", evaluate.trajectory_svg, "draw the world and the path here");
+  std::filesystem::path plot_dir;
+  std::string plot_robot = "robot";
+  auto* p = cli.add_subcommand("plot", "redraw RUN_DIR/fitness.svg from RUN_DIR/generations.csv");
+  p->add_option("--run-dir", plot_dir, "run directory")->required();
+  p->add_option("--robot", plot_robot, "robot name for the title");
   CLI11_PARSE(cli, argc, argv);
   try {
     if (e->parsed()) return ihu::evolver::run_evolve(evolve, std::cout);
+    if (p->parsed()) {
+      ihu::evolver::write_fitness_plot(plot_dir / "fitness.svg", plot_robot,
+                                       ihu::evolver::read_generations_csv(plot_dir / "generations.csv"));
+      return 0;
+    }
     return ihu::evolver::run_evaluate(evaluate, std::cout);
   } catch (const ihu::InputError& error) {
     std::cerr << error.what() << std::endl;

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace ihu::evolver {
 
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series) {
-  const double width = 640, height = 400, left = 70, right = 20, top = 40, bottom = 50;
+  const double width = 640, height = 400, left = 80, right = 20, top = 40, bottom = 50;
   std::size_t n = 0;
   double lo = 0, hi = 0;
   for (const auto& s : series) {
@@ -37,11 +38,13 @@ std::string line_plot_svg(const std::string& title, const std::string& x_label,
   for (int k = 0; k <= 4; ++k) {
     const double v = lo + (hi - lo) * k / 4;
     const double i = span_x * k / 4;
-    svg << "<text x=\"" << left - 6 << "\" y=\"" << py(v) + 4 << "\" text-anchor=\"end\">" << v << "</text>\n"
+    char label[32];
+    std::snprintf(label, sizeof label, "%.3g", v);
+    svg << "<text x=\"" << left - 6 << "\" y=\"" << py(v) + 4 << "\" text-anchor=\"end\">" << label << "</text>\n"
         << "<line x1=\"" << left << "\" y1=\"" << py(v) << "\" x2=\"" << width - right << "\" y2=\"" << py(v)
         << "\" stroke=\"#ddd\"/>\n"
         << "<text x=\"" << px(i) << "\" y=\"" << height - bottom + 18 << "\" text-anchor=\"middle\">"
-        << std::lround(i) << "</text>\n";
+        << std::lround(i) + 1 << "</text>\n";
   }
   svg << "<text x=\"" << (left + width - right) / 2 << "\" y=\"" << height - 12
       << "\" text-anchor=\"middle\">" << x_label << "</text>\n"
@@ -54,10 +57,57 @@ std::string line_plot_svg(const std::string& title, const std::string& x_label,
       svg << px(static_cast<double>(i)) << "," << py(series[s].y[i]) << " ";
     }
     svg << "\"/>\n";
-    const double ly = top + 16 * static_cast<double>(s) + 6;
-    svg << "<line x1=\"" << left + 12 << "\" y1=\"" << ly << "\" x2=\"" << left + 32 << "\" y2=\"" << ly
+    // legend in the lower right corner, clear of rising curves
+    const double ly = height - bottom - 16 * static_cast<double>(series.size() - s) + 2;
+    const double lx = width - right - 170;
+    svg << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 20 << "\" y2=\"" << ly
         << "\" stroke=\"" << series[s].colour << "\" stroke-width=\"2\"/>\n"
-        << "<text x=\"" << left + 38 << "\" y=\"" << ly + 4 << "\">" << series[s].label << "</text>\n";
+        << "<text x=\"" << lx + 26 << "\" y=\"" << ly + 4 << "\">" << series[s].label << "</text>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+std::string top_view_svg(const std::string& title, const std::vector<TopViewBox>& boxes,
+                         const std::vector<std::pair<double, double>>& path) {
+  // the extent of everything drawn, with a margin
+  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+  auto grow = [&](double x, double y) {
+    lo_x = std::min(lo_x, x);
+    hi_x = std::max(hi_x, x);
+    lo_y = std::min(lo_y, y);
+    hi_y = std::max(hi_y, y);
+  };
+  for (const auto& b : boxes) {
+    const double c = std::fabs(std::cos(b.yaw_rad)), s = std::fabs(std::sin(b.yaw_rad));
+    const double hx = (c * b.size_x_m + s * b.size_y_m) / 2, hy = (s * b.size_x_m + c * b.size_y_m) / 2;
+    grow(b.x_m - hx, b.y_m - hy);
+    grow(b.x_m + hx, b.y_m + hy);
+  }
+  for (const auto& [x, y] : path) grow(x, y);
+  if (hi_x < lo_x) lo_x = lo_y = -1, hi_x = hi_y = 1;
+  const double size = 560, margin = 20;
+  const double scale = (size - 2 * margin) / std::max(hi_x - lo_x, hi_y - lo_y);
+  auto sx = [&](double x) { return margin + (x - lo_x) * scale; };
+  auto sy = [&](double y) { return size - margin - (y - lo_y) * scale; };  // y up
+
+  std::ostringstream svg;
+  svg.precision(6);
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << size << "\" height=\"" << size + 30
+      << "\" font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << size / 2 << "\" y=\"" << size + 20 << "\" text-anchor=\"middle\">" << title << "</text>\n";
+  for (const auto& b : boxes) {
+    const double deg = -b.yaw_rad * 180 / 3.14159265358979323846;
+    svg << "<rect x=\"" << sx(b.x_m) - b.size_x_m * scale / 2 << "\" y=\"" << sy(b.y_m) - b.size_y_m * scale / 2
+        << "\" width=\"" << b.size_x_m * scale << "\" height=\"" << b.size_y_m * scale
+        << "\" fill=\"#bbb\" transform=\"rotate(" << deg << " " << sx(b.x_m) << " " << sy(b.y_m) << ")\"/>\n";
+  }
+  if (!path.empty()) {
+    svg << "<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"";
+    for (const auto& [x, y] : path) svg << sx(x) << "," << sy(y) << " ";
+    svg << "\"/>\n<circle cx=\"" << sx(path.front().first) << "\" cy=\"" << sy(path.front().second)
+        << "\" r=\"5\" fill=\"green\"/>\n<circle cx=\"" << sx(path.back().first) << "\" cy=\""
+        << sy(path.back().second) << "\" r=\"5\" fill=\"red\"/>\n";
   }
   svg << "</svg>\n";
   return svg.str();

@@ -16,4 +16,12 @@ struct PlotSeries {
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series);
 
+// A top view of a world: its boxes (centre x, y; size x, y; yaw, in m and rad) and a path of
+// (x, y) points, start marked green, end red.
+struct TopViewBox {
+  double x_m, y_m, size_x_m, size_y_m, yaw_rad;
+};
+std::string top_view_svg(const std::string& title, const std::vector<TopViewBox>& boxes,
+                         const std::vector<std::pair<double, double>>& path);
+
 }  // namespace ihu::evolver
