@@ -22,13 +22,16 @@ echo "run.sh: evolving obstacle avoidance ($config) over Fast DDS, $societies $w
 
 echo "run.sh: the champion from pose 'elsewhere' (never used in evolution), 60 s simulated, in-process:"
 result=$("$root/build/bin/evolver_node" evaluate --champion "$run_dir/champion.pbtxt" --inprocess \
-  --pose elsewhere --duration-s 60 --trajectory-csv "$run_dir/elsewhere_trajectory.csv")
+  --pose elsewhere --duration-s 60 --trajectory-csv "$run_dir/elsewhere_trajectory.csv" \
+  --trajectory-svg "$run_dir/elsewhere_path.svg")
 echo "$result" > "$run_dir/elsewhere.json"
 echo "$result"
 distance=$(echo "$result" | sed -n 's/.*"distance_m":\([^,}]*\).*/\1/p')
 contacts=$(echo "$result" | sed -n 's/.*"obstacle_contact_ticks":\([^,}]*\).*/\1/p')
 echo
-echo "run.sh: learned: from an unseen start the champion drove ${distance} m in 60 s, touching an obstacle in ${contacts} ticks."
+best=$(sed -n 's/^fitness: //p' "$run_dir/champion.pbtxt")
+echo "run.sh: learned: the best society scored $best (Floreano-Mondada fitness; 1 = full speed ahead, straight, nothing in sight);"
+echo "run.sh: from a start never used in evolution it drove ${distance} m in 60 s, touching an obstacle in ${contacts} ticks."
 echo "run.sh: champion  $run_dir/champion.pbtxt"
 echo "run.sh: log       $run_dir/evolver.log (and one log per process), per generation $run_dir/generations.csv"
-echo "run.sh: plot      $run_dir/fitness.svg"
+echo "run.sh: plots     $run_dir/fitness.svg (fitness per generation), $run_dir/elsewhere_path.svg (the unseen-start path)"
