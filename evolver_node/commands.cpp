@@ -100,7 +100,7 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
   }
   out << "evolve: done, " << summary.generations << " generations, " << summary.evaluations
       << " episodes in " << std::fixed << std::setprecision(1) << summary.wall_s << " s; best fitness "
-      << std::setprecision(4) << summary.best_fitness << " (generation " << summary.best_generation + 1
+      << std::setprecision(4) << summary.best_fitness << " (generation " << summary.best_generation
       << ")" << std::defaultfloat << "\n"
       << "evolve: champion " << summary.champion_file.string() << "\n"
       << "evolve: per-generation log " << (options.run_dir / "generations.csv").string() << "\n"

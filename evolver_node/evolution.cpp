@@ -93,17 +93,17 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     summary.history.push_back(stats);
     summary.evaluations += results.size();
     if (improved) {
-      summary.best_generation = g;
+      summary.best_generation = g + 1;
       write_text_proto(summary.champion_file,
-                       make_champion(experiment, robot, shape, esp.best_networks(), esp.best_fitness(), g));
+                       make_champion(experiment, robot, shape, esp.best_networks(), esp.best_fitness(), g + 1));
     }
     const double wall_g = std::chrono::duration<double>(Clock::now() - tg).count();
     const double episodes = static_cast<double>(results.size());
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    csv << g << "," << exact_text(stats.best) << "," << exact_text(stats.mean) << "," << exact_text(stats.best_ever)
+    csv << g + 1 << "," << exact_text(stats.best) << "," << exact_text(stats.mean) << "," << exact_text(stats.best_ever)
         << "," << (stats.burst ? 1 : 0) << "\n";
     csv.flush();
-    timing << g << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
+    timing << g + 1 << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
     timing.flush();
     write_fitness_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
     out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::fixed

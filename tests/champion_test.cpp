@@ -27,7 +27,8 @@ std::vector<EpisodeResult> run_inprocess(const LoadedChampion& c, const std::vec
 TEST(ChampionTest, ItsRecordedFitnessIsReproducedExactly) {
   const LoadedChampion c = load_champion(testing::source_dir() / kChampion, testing::source_dir() / "robots");
   // the episodes of the generation that found it
-  const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation());
+  // (generations count from 1 in files, from 0 in the code)
+  const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
   const auto results = run_inprocess(c, starts);
   double sum = 0;
   for (const auto& r : results) sum += r.fitness;
