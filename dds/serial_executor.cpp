@@ -1,6 +1,12 @@
 #include "dds/serial_executor.hpp"
 
+#include <algorithm>
+
 namespace ihu::dds {
+
+namespace {
+constexpr std::chrono::milliseconds kPoll{5};
+}  // namespace
 
 void SerialExecutor::run(uint64_t id, std::function<void()> task) {
   {
@@ -53,12 +59,15 @@ bool SerialExecutor::wait_until(const std::function<bool()>& done,
       std::lock_guard<std::mutex> running(run_mutex_);
       if (done()) return true;
     }
-    std::unique_lock<std::mutex> lock(queue_mutex_);
-    if (!progressed_.wait_until(lock, deadline, [&] { return completed_ != seen; })) {
-      lock.unlock();
+    // wake on progress, and every few ms anyway: `done` may watch state that no task changes
+    // (matching, clocks)
+    if (std::chrono::steady_clock::now() >= deadline) {
       std::lock_guard<std::mutex> running(run_mutex_);
       return done();
     }
+    std::unique_lock<std::mutex> lock(queue_mutex_);
+    progressed_.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() + kPoll),
+                           [&] { return completed_ != seen; });
   }
 }
 
