@@ -26,10 +26,10 @@ result=$("$root/build/bin/evolver_node" evaluate --champion "$run_dir/champion.p
   --trajectory-svg "$run_dir/elsewhere_path.svg")
 echo "$result" > "$run_dir/elsewhere.json"
 echo "$result"
-distance=$(echo "$result" | sed -n 's/.*"distance_m":\([^,}]*\).*/\1/p')
-contacts=$(echo "$result" | sed -n 's/.*"obstacle_contact_ticks":\([^,}]*\).*/\1/p')
+distance=$(echo "$result" | sed -n 's/.*"distance_m":\([^,}]*\).*/\1/p' | awk '{ printf "%.2f", $1 }')
+contacts=$(echo "$result" | sed -n 's/.*"obstacle_contact_ticks":\([^,}]*\).*/\1/p' | awk '{ printf "%d", $1 }')
 echo
-best=$(sed -n 's/^fitness: //p' "$run_dir/champion.pbtxt")
+best=$(sed -n 's/^fitness: //p' "$run_dir/champion.pbtxt" | awk '{ printf "%.3f", $1 }')
 echo "run.sh: learned: the best society scored $best (Floreano-Mondada fitness; 1 = full speed ahead, straight, nothing in sight);"
 echo "run.sh: from a start never used in evolution it drove ${distance} m in 60 s, touching an obstacle in ${contacts} ticks."
 echo "run.sh: champion  $run_dir/champion.pbtxt"
