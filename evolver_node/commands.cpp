@@ -34,13 +34,6 @@ void parse_start(const std::string& text, EpisodeStart& episode) {
   episode.yaw_rad = v[2];
 }
 
-// Farm options for a robot, with deadlines scaled to the episode.
-FarmOptions farm_options(const std::string& robot) {
-  FarmOptions o;
-  o.robot = robot;
-  return o;
-}
-
 std::string json_result(const EpisodeResult& r, const std::string& robot, const std::string& mode,
                         const EpisodeStart& e) {
   std::ostringstream j;
@@ -82,13 +75,13 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
   if (options.inprocess) {
     InProcessBus bus;
     InProcessSociety society(bus, robot, parse_wiring(experiment.wiring(), "wiring"), 0);
-    Farm farm(bus, farm_options(robot.name));
+    Farm farm(bus, FarmOptions{robot.name});
     farm.wait_for_societies(1);
     FarmEvaluator evaluator(farm);
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
     dds::DdsFabric fabric({options.domain, {}, {}, "evolver"});
-    Farm farm(fabric, farm_options(robot.name));
+    Farm farm(fabric, FarmOptions{robot.name});
     out << "evolve: waiting for " << options.societies << " societ" << (options.societies == 1 ? "y" : "ies")
         << " of robot " << robot.name << " on DDS domain " << options.domain << std::endl;
     farm.wait_for_societies(options.societies);
@@ -134,12 +127,12 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     mode = "inprocess-" + wiring;
     InProcessBus bus;
     InProcessSociety society(bus, champion.robot, parse_wiring(wiring, "--wiring"), 0);
-    Farm farm(bus, farm_options(champion.robot.name));
+    Farm farm(bus, FarmOptions{champion.robot.name});
     farm.wait_for_societies(1);
     result = farm.run({request}).front();
   } else {
     dds::DdsFabric fabric({options.domain, {}, {}, "evaluate"});
-    Farm farm(fabric, farm_options(champion.robot.name));
+    Farm farm(fabric, FarmOptions{champion.robot.name});
     farm.wait_for_societies(1);
     mode = "dds";
     result = farm.run({request}).front();
