@@ -63,25 +63,34 @@ TEST(DdsProfilesTest, TheXmlSetsReliabilityDurabilityHistoryAndTransports) {
 TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
   DdsFabric a({testing::private_domain(), {}, {}, "a"});
   DdsFabric b({testing::private_domain(), {}, {}, "b"});
-  int heard = 0;
+  int heard = 0, foreign = 0;
   auto reader = b.open({"reader", 4, {Topic::kOutput}, {}}, [&](const Message& m) {
-    if (std::get<IhuOutput>(m).value == 0.25) ++heard;
+    const auto& o = std::get<IhuOutput>(m);
+    heard += o.value == 0.25 ? 1 : 0;
+    foreign += o.value == 0.75 ? 1 : 0;
   });
   reader->start();
   auto writer = a.open({"writer", 4, {}, {Topic::kOutput}}, [](const Message&) {});
   writer->start();
-  ASSERT_TRUE(a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
-                           std::chrono::milliseconds(10000)));
-  writer->send(IhuOutput{4, 1, 0, 0, 0.25});
-  EXPECT_TRUE(b.spin_until([&] { return heard == 1; }, std::chrono::milliseconds(5000)));
-  // another society's partition never reaches this reader
   auto other = a.open({"other", 5, {}, {Topic::kOutput}}, [](const Message&) {});
   other->start();
-  other->send(IhuOutput{5, 1, 0, 0, 0.25});
-  b.spin_until([] { return false; }, std::chrono::milliseconds(300));
+  ASSERT_TRUE(a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
+                           std::chrono::milliseconds(10000)));
+  // the output topic is best-effort: until the reader has matched the writer too, a sample
+  // may be lost, so say it again until it is heard (the tick protocol does the same)
+  bool got = false;
+  for (int i = 0; i < 50 && !got; ++i) {
+    writer->send(IhuOutput{4, 1, 0, 0, 0.25});
+    other->send(IhuOutput{5, 1, 0, 0, 0.75});
+    got = b.spin_until([&] { return heard > 0; }, std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(got);
+  // another society's partition never reaches this reader
   EXPECT_EQ(other->matched_readers(Topic::kOutput), 0);
-  b.spin_until([&] { return true; }, std::chrono::milliseconds(0));
-  EXPECT_EQ(heard, 1);
+  b.spin_until([] { return false; }, std::chrono::milliseconds(200));
+  int seen_foreign = -1;
+  b.spin_until([&] { seen_foreign = foreign; return true; }, std::chrono::milliseconds(0));
+  EXPECT_EQ(seen_foreign, 0);
 }
 
 }  // namespace
