@@ -3,15 +3,16 @@
 #include <stdexcept>
 
 #include "tasks/obstacle_avoidance.hpp"
+#include "tasks/posture.hpp"
 
 namespace ihu::tasks {
 
-std::vector<std::string> task_names() { return {kObstacleAvoidance}; }
+std::vector<std::string> task_names() { return {kObstacleAvoidance, kStand, kStandUp}; }
 
 std::unique_ptr<Task> make_task(const std::string& name, const std::vector<DeviceInfo>& devices) {
-  if (name == kObstacleAvoidance) {
-    return std::make_unique<ObstacleAvoidance>(devices);
-  }
+  if (name == kObstacleAvoidance) return std::make_unique<ObstacleAvoidance>(devices);
+  if (name == kStand) return std::make_unique<Stand>(devices);
+  if (name == kStandUp) return std::make_unique<StandUp>(devices);
   std::string known;
   for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown task '" + name + "' (known: " + known + ")");

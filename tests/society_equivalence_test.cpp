@@ -1,6 +1,7 @@
 // One episode of a fixed champion and seed gives bit-identical fitness and trajectory
-// in-process (relay and mesh wirings) and over real Fast DDS processes (4 ihu_node + 1
-// physics_node, mesh and relay).
+// in-process (relay and mesh wirings) and over real Fast DDS processes (one physics_node and
+// one ihu_node per device, mesh and relay): the two-wheeled robot (4 + 1 processes) and the
+// Aibo ERS-7 (31 + 1).
 
 #include <gtest/gtest.h>
 
@@ -10,18 +11,20 @@
 #include "society/text_proto.hpp"
 #include "test_support.hpp"
 
+#include <functional>
+
 namespace ihu {
 namespace {
 
 using testing::Child;
 using testing::ScratchDir;
 
-// A champion with seeded random weights, and a 10 s episode.
-std::filesystem::path write_random_champion(const ScratchDir& dir, uint64_t seed) {
+// A champion with seeded random weights for the experiment's robot, and a short episode.
+std::filesystem::path write_random_champion(const ScratchDir& dir, const std::string& config,
+                                            double episode_s, uint64_t seed) {
   const auto robots = testing::source_dir() / "robots";
-  schema::Experiment e =
-      evolver::load_experiment(testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt", robots);
-  e.mutable_task()->set_episode_s(10);
+  schema::Experiment e = evolver::load_experiment(testing::source_dir() / "experiments" / config, robots);
+  e.mutable_task()->set_episode_s(episode_s);
   const RobotDescription robot = load_robot(robots, e.robot());
   const NetworkShape shape = evolver::network_shape(e, robot);
   esp::Rng rng(seed);
@@ -51,8 +54,7 @@ Episode evaluate(const std::filesystem::path& champion, const ScratchDir& dir, c
   const auto csv = dir / (name + ".csv");
   std::vector<std::string> argv = {(testing::bin_dir() / "evolver_node").string(), "evaluate",
                                    "--champion", champion.string(), "--domain",
-                                   std::to_string(domain), "--trajectory-csv", csv.string(),
-                                   "--start", "-0.2,0.3,-0.5"};
+                                   std::to_string(domain), "--trajectory-csv", csv.string()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   std::string out;
   EXPECT_EQ(testing::run_command(argv, out), 0) << out;
@@ -60,46 +62,65 @@ Episode evaluate(const std::filesystem::path& champion, const ScratchDir& dir, c
   return {without_mode(line.substr(0, line.find('\n'))), testing::read_text(csv)};
 }
 
-// A society of real processes: the bridge and one ihu_node per device.
-std::vector<std::unique_ptr<Child>> start_society(const ScratchDir& dir, const std::string& wiring,
-                                                  int domain) {
+// A society of real processes: the bridge and one ihu_node per device of the robot.
+std::vector<std::unique_ptr<Child>> start_society(const ScratchDir& dir, const std::string& robot,
+                                                  const std::string& wiring, int domain) {
   std::vector<std::unique_ptr<Child>> children;
   const std::string d = std::to_string(domain);
   children.push_back(std::make_unique<Child>(
-      std::vector<std::string>{(testing::bin_dir() / "physics_node").string(), "--robot", "two_wheeled",
+      std::vector<std::string>{(testing::bin_dir() / "physics_node").string(), "--robot", robot,
                                "--society", "0", "--wiring", wiring, "--domain", d},
       dir / ("bridge_" + wiring + ".log")));
-  for (const char* device : {"left_ir", "right_ir", "left_wheel", "right_wheel"}) {
+  for (const DeviceInfo& device : load_robot(testing::source_dir() / "robots", robot).devices) {
     children.push_back(std::make_unique<Child>(
-        std::vector<std::string>{(testing::bin_dir() / "ihu_node").string(), "--robot", "two_wheeled",
-                                 "--device", device, "--society", "0", "--wiring", wiring, "--domain", d},
-        dir / ("ihu_" + wiring + "_" + device + ".log")));
+        std::vector<std::string>{(testing::bin_dir() / "ihu_node").string(), "--robot", robot,
+                                 "--device", device.name, "--society", "0", "--wiring", wiring, "--domain", d},
+        dir / ("ihu_" + wiring + "_" + device.name + ".log")));
   }
   return children;
 }
 
-TEST(SocietyEquivalenceTest, InProcessMeshAndRelayAgreeBitForBit) {
-  ScratchDir dir("ihu_equivalence");
-  const auto champion = write_random_champion(dir, 42);
+double measurement_in(const std::string& json, const std::string& name) {
+  const auto at = json.find("\"" + name + "\":");
+  return at == std::string::npos ? -1 : std::stod(json.substr(at + name.size() + 3));
+}
+
+// Every transport agrees with the in-process relay; `moved` guards against a champion that
+// sits still (which would make the comparison trivially equal).
+void expect_all_wirings_agree(const std::string& robot, const std::filesystem::path& champion,
+                              const ScratchDir& dir, const std::vector<std::string>& start,
+                              const std::function<void(const std::string&)>& moved) {
   const int domain = testing::private_domain();
-
-  const Episode reference = evaluate(champion, dir, "inprocess_relay", {"--inprocess", "--wiring", "relay"}, domain);
-  // a champion that does not move would make every comparison trivially equal
-  const auto distance_at = reference.json.find("\"distance_m\":");
-  ASSERT_NE(distance_at, std::string::npos) << reference.json;
-  EXPECT_GT(std::stod(reference.json.substr(distance_at + 13)), 0.05) << reference.json;
-
-  const Episode inprocess_mesh = evaluate(champion, dir, "inprocess_mesh", {"--inprocess", "--wiring", "mesh"}, domain);
+  auto with = [&](std::vector<std::string> args) {
+    args.insert(args.end(), start.begin(), start.end());
+    return args;
+  };
+  const Episode reference = evaluate(champion, dir, "inprocess_relay", with({"--inprocess", "--wiring", "relay"}), domain);
+  moved(reference.json);
+  const Episode inprocess_mesh = evaluate(champion, dir, "inprocess_mesh", with({"--inprocess", "--wiring", "mesh"}), domain);
   EXPECT_EQ(inprocess_mesh.json, reference.json);
   EXPECT_EQ(inprocess_mesh.trajectory, reference.trajectory);
-
   for (const std::string wiring : {"relay", "mesh"}) {
-    auto society = start_society(dir, wiring, domain);
-    const Episode dds = evaluate(champion, dir, "dds_" + wiring, {}, domain);
+    auto society = start_society(dir, robot, wiring, domain);
+    const Episode dds = evaluate(champion, dir, "dds_" + wiring, with({}), domain);
     EXPECT_EQ(dds.json, reference.json) << wiring;
     EXPECT_EQ(dds.trajectory, reference.trajectory) << wiring;
     for (auto& child : society) EXPECT_EQ(child->stop(), 0) << wiring << " child " << child->pid();
   }
+}
+
+TEST(SocietyEquivalenceTest, TwoWheeledInProcessMeshAndRelayAgreeBitForBit) {
+  ScratchDir dir("ihu_equivalence");
+  const auto champion = write_random_champion(dir, "two_wheeled_avoid.pbtxt", 10, 42);
+  expect_all_wirings_agree("two_wheeled", champion, dir, {"--start", "-0.2,0.3,-0.5"},
+                           [](const std::string& json) { EXPECT_GT(measurement_in(json, "distance_m"), 0.05) << json; });
+}
+
+TEST(SocietyEquivalenceTest, AiboThirtyThreeProcessesAgreeBitForBit) {
+  ScratchDir dir("ihu_equivalence_aibo");
+  const auto champion = write_random_champion(dir, "aibo_stand.pbtxt", 1, 7);
+  expect_all_wirings_agree("aibo_ers7", champion, dir, {},
+                           [](const std::string& json) { EXPECT_GT(measurement_in(json, "movements"), 10) << json; });
 }
 
 }  // namespace
