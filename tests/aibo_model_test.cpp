@@ -2,7 +2,9 @@
 // holds Sony's stand pose upright at the reference's trunk height, with the accelerometer
 // reading gravity and all four paw switches closed.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -118,6 +120,194 @@ TEST(AiboModel, RestsInLyingPose) {
   EXPECT_NEAR(b.z_m, 0.0535, 0.006);
   EXPECT_LT(std::abs(b.roll_rad), 0.1);
   EXPECT_LT(std::abs(b.pitch_rad), 0.1);
+}
+
+std::vector<int> all_actuators(int command) {
+  std::vector<int> c(aibo().devices.size(), 0);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (aibo().devices[i].kind == DeviceKind::kActuator) {
+      c[i] = command;
+    }
+  }
+  return c;
+}
+
+TEST(AiboModel, HoldsStandFor20Seconds) {
+  Placement placement;
+  placement.pose = &aibo().pose("stand");
+  World world(aibo_model(), placement, kSettings);
+  const std::vector<int> hold(aibo().devices.size(), 0);
+  double z_min = 1e9, z_max = -1e9, tilt_max = 0;
+  while (world.time_s() < 20.0 - 1e-9) {
+    world.command(hold);
+    world.step();
+    const BaseState b = world.base();
+    tilt_max = std::max({tilt_max, std::abs(b.roll_rad), std::abs(b.pitch_rad)});
+    EXPECT_LT(std::abs(b.roll_rad), 0.1) << "t " << world.time_s();
+    EXPECT_LT(std::abs(b.pitch_rad), 0.1) << "t " << world.time_s();
+    if (world.time_s() > 0.5) {
+      z_min = std::min(z_min, b.z_m);
+      z_max = std::max(z_max, b.z_m);
+      EXPECT_NEAR(b.z_m, kStandTrunkHeight_m, 0.005) << "t " << world.time_s();
+    }
+  }
+  std::printf("stand 0.5-20 s: trunk z min %.4f max %.4f m (reference %.3f), max |roll|,|pitch| "
+              "%.4f rad\n", z_min, z_max, kStandTrunkHeight_m, tilt_max);
+}
+
+TEST(AiboModel, LyingRestsOnBelly) {
+  const schema::Pose& lying = aibo().pose("lying");
+  Placement placement;
+  placement.pose = &lying;
+  World world(aibo_model(), placement, kSettings);
+  const std::vector<int> hold(aibo().devices.size(), 0);
+  while (world.time_s() < 2.0 - 1e-9) {
+    world.command(hold);
+    world.step();
+  }
+  const BaseState b = world.base();
+  std::vector<double> raw;
+  world.read_devices(raw);
+  std::printf("lying after %.3f s: trunk z %.4f m (pose z %.4f), roll %.4f pitch %.4f rad; paws "
+              "lf %g rf %g lh %g rh %g\n", world.time_s(), b.z_m, lying.z_m(), b.roll_rad,
+              b.pitch_rad, reading(raw, "lf_paw"), reading(raw, "rf_paw"),
+              reading(raw, "lh_paw"), reading(raw, "rh_paw"));
+  // the trunk box bottom is 0.053 m below the J1 plane: z near the pose's z means it is on the floor
+  EXPECT_NEAR(b.z_m, lying.z_m(), 0.01);
+  EXPECT_LT(std::abs(b.roll_rad), 0.1);
+  EXPECT_LT(std::abs(b.pitch_rad), 0.1);
+  // robot.pbtxt: the folded rear paw balls are the trunk's co-lowest points (0.0535 m below J1),
+  // the front paws 0.0465 m, about 7 mm off the floor
+  EXPECT_EQ(reading(raw, "lh_paw"), reading(raw, "rh_paw"));
+  EXPECT_EQ(reading(raw, "lf_paw"), 0.0);
+  EXPECT_EQ(reading(raw, "rf_paw"), 0.0);
+}
+
+// Runs `ticks` ticks of `commands`, checking every tick that every JOINT_ANGLE reading stays
+// within its device range (+ tol) and every actuator target within its range.
+void expect_limits_hold(World& world, const std::vector<int>& commands, int ticks,
+                        const char* label) {
+  constexpr double kTol = 0.02;
+  std::vector<double> raw;
+  double worst = 0;  // largest excursion of a JOINT_ANGLE beyond its range
+  const auto& devices = aibo().devices;
+  for (int t = 0; t < ticks; ++t) {
+    world.command(commands);
+    world.step();
+    world.read_devices(raw);
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      const auto& d = devices[i];
+      if (d.kind == DeviceKind::kActuator) {
+        EXPECT_LE(raw[i], d.max) << label << " tick " << t << " " << d.name;
+        EXPECT_GE(raw[i], d.min) << label << " tick " << t << " " << d.name;
+      } else if (d.type == DeviceType::kJointAngle) {
+        worst = std::max({worst, raw[i] - d.max, d.min - raw[i]});
+        EXPECT_LE(raw[i], d.max + kTol) << label << " tick " << t << " " << d.name;
+        EXPECT_GE(raw[i], d.min - kTol) << label << " tick " << t << " " << d.name;
+      }
+    }
+  }
+  std::printf("limits %s: worst JOINT_ANGLE excursion beyond range %.4f rad\n", label, worst);
+}
+
+TEST(AiboModel, JointLimitsHoldUnderSaturatingCommands) {
+  Placement placement;
+  placement.pose = &aibo().pose("stand");
+  World world(aibo_model(), placement, kSettings);
+  expect_limits_hold(world, all_actuators(+1), 200, "+1");
+  std::vector<double> raw;
+  world.read_devices(raw);
+  for (std::size_t i = 0; i < aibo().devices.size(); ++i) {
+    if (aibo().devices[i].kind == DeviceKind::kActuator) {
+      EXPECT_EQ(raw[i], aibo().devices[i].max) << aibo().devices[i].name;  // saturated
+    }
+  }
+  expect_limits_hold(world, all_actuators(-1), 200, "-1");
+  world.read_devices(raw);
+  for (std::size_t i = 0; i < aibo().devices.size(); ++i) {
+    if (aibo().devices[i].kind == DeviceKind::kActuator) {
+      EXPECT_EQ(raw[i], aibo().devices[i].min) << aibo().devices[i].name;
+    }
+  }
+}
+
+TEST(AiboModel, PawSwitchesCloseOnlyOnTouch) {
+  schema::Pose high = aibo().pose("stand");
+  high.set_z_m(0.5);
+  Placement placement;
+  placement.pose = &high;
+  World world(aibo_model(), placement, kSettings);
+  const std::vector<int> hold(aibo().devices.size(), 0);
+  std::vector<double> raw;
+  world.command(hold);
+  world.step();
+  world.read_devices(raw);
+  const double a = std::hypot(reading(raw, "acc_x"), reading(raw, "acc_y"), reading(raw, "acc_z"));
+  std::printf("in the air (z %.4f m) after %.3f s: |a| %.3f m/s^2; paws lf %g rf %g lh %g rh %g\n",
+              world.base().z_m, world.time_s(), a, reading(raw, "lf_paw"),
+              reading(raw, "rf_paw"), reading(raw, "lh_paw"), reading(raw, "rh_paw"));
+  EXPECT_LT(a, 1.0);
+  for (const char* paw : {"lf_paw", "rf_paw", "lh_paw", "rh_paw"}) {
+    EXPECT_EQ(reading(raw, paw), 0.0) << paw;
+  }
+  while (world.time_s() < 2.0 - 1e-9) {
+    world.command(hold);
+    world.step();
+  }
+  const BaseState b = world.base();
+  world.read_devices(raw);
+  std::printf("landed after %.3f s: trunk z %.4f m, roll %.4f pitch %.4f rad; acc z %.3f; paws "
+              "lf %g rf %g lh %g rh %g\n", world.time_s(), b.z_m, b.roll_rad, b.pitch_rad,
+              reading(raw, "acc_z"), reading(raw, "lf_paw"), reading(raw, "rf_paw"),
+              reading(raw, "lh_paw"), reading(raw, "rh_paw"));
+  // it lands upright on its four paws, back in a stand
+  EXPECT_LT(std::abs(b.roll_rad), 0.1);
+  EXPECT_LT(std::abs(b.pitch_rad), 0.1);
+  EXPECT_NEAR(b.z_m, kStandTrunkHeight_m, 0.01);
+  for (const char* paw : {"lf_paw", "rf_paw", "lh_paw", "rh_paw"}) {
+    EXPECT_EQ(reading(raw, paw), 1.0) << paw;
+  }
+}
+
+// Runs one 300-tick episode from the stand with an LCG command sequence; records every tick.
+void run_episode(std::vector<BaseState>& bases, std::vector<std::vector<double>>& readings) {
+  Placement placement;
+  placement.pose = &aibo().pose("stand");
+  World world(aibo_model(), placement, kSettings);
+  std::uint64_t lcg = 12345;
+  std::vector<int> commands(aibo().devices.size(), 0);
+  std::vector<double> raw;
+  for (int t = 0; t < 300; ++t) {
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+      commands[i] = aibo().devices[i].kind == DeviceKind::kActuator
+                        ? static_cast<int>((lcg >> 33) % 3) - 1
+                        : 0;
+    }
+    world.command(commands);
+    world.step();
+    bases.push_back(world.base());
+    world.read_devices(raw);
+    readings.push_back(raw);
+  }
+}
+
+TEST(AiboModel, EpisodeRepeatsBitIdentically) {
+  std::vector<BaseState> b1, b2;
+  std::vector<std::vector<double>> r1, r2;
+  run_episode(b1, r1);
+  run_episode(b2, r2);
+  ASSERT_EQ(b1.size(), b2.size());
+  int differing = 0;
+  for (std::size_t t = 0; t < b1.size(); ++t) {
+    const bool same = b1[t].x_m == b2[t].x_m && b1[t].y_m == b2[t].y_m && b1[t].z_m == b2[t].z_m &&
+                      b1[t].roll_rad == b2[t].roll_rad && b1[t].pitch_rad == b2[t].pitch_rad &&
+                      b1[t].yaw_rad == b2[t].yaw_rad && r1[t] == r2[t];
+    differing += same ? 0 : 1;
+    EXPECT_TRUE(same) << "tick " << t;
+  }
+  std::printf("repeat: %zu ticks, %d differ; end trunk (%.4f, %.4f, %.4f) m\n", b1.size(),
+              differing, b1.back().x_m, b1.back().y_m, b1.back().z_m);
 }
 
 }  // namespace
