@@ -190,6 +190,7 @@ void expect_limits_hold(World& world, const std::vector<int>& commands, int tick
   constexpr double kTol = 0.02;
   std::vector<double> raw;
   double worst = 0;  // largest excursion of a JOINT_ANGLE beyond its range
+  int at_bound = 0;  // JOINT_ANGLE readings sitting on a range end (read_devices clamps them)
   const auto& devices = aibo().devices;
   for (int t = 0; t < ticks; ++t) {
     world.command(commands);
@@ -200,14 +201,16 @@ void expect_limits_hold(World& world, const std::vector<int>& commands, int tick
       if (d.kind == DeviceKind::kActuator) {
         EXPECT_LE(raw[i], d.max) << label << " tick " << t << " " << d.name;
         EXPECT_GE(raw[i], d.min) << label << " tick " << t << " " << d.name;
-      } else if (d.type == DeviceType::kJointAngle) {
+      } else if (d.type == schema::Device::JOINT_ANGLE) {
         worst = std::max({worst, raw[i] - d.max, d.min - raw[i]});
+        at_bound += (t == ticks - 1 && (raw[i] == d.max || raw[i] == d.min)) ? 1 : 0;
         EXPECT_LE(raw[i], d.max + kTol) << label << " tick " << t << " " << d.name;
         EXPECT_GE(raw[i], d.min - kTol) << label << " tick " << t << " " << d.name;
       }
     }
   }
-  std::printf("limits %s: worst JOINT_ANGLE excursion beyond range %.4f rad\n", label, worst);
+  std::printf("limits %s: worst JOINT_ANGLE excursion beyond range %.4f rad; %d of 12 angles on a "
+              "range end at the last tick\n", label, worst, at_bound);
 }
 
 TEST(AiboModel, JointLimitsHoldUnderSaturatingCommands) {
