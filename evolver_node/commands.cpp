@@ -73,11 +73,11 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
   EvolutionOptions evo{options.run_dir, &out};
   EvolutionSummary summary;
   if (options.inprocess) {
-    InProcessBus bus;
-    InProcessSociety society(bus, robot, parse_wiring(experiment.wiring(), "wiring"), 0);
-    Farm farm(bus, FarmOptions{robot.name});
-    farm.wait_for_societies(1);
-    FarmEvaluator evaluator(farm);
+    if (options.workers < 1 || options.workers > 256) {
+      throw InputError("command line", "--workers", "must be in [1, 256]", std::to_string(options.workers));
+    }
+    InProcessWorkers evaluator(robot, parse_wiring(experiment.wiring(), "wiring"), options.workers);
+    out << "evolve: in-process, " << evaluator.workers() << " worker thread(s)" << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
     dds::DdsFabric fabric({options.domain, {}, {}, "evolver"});

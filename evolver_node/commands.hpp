@@ -12,6 +12,7 @@ struct EvolveOptions {
   std::filesystem::path config;
   std::filesystem::path run_dir;
   bool inprocess = false;
+  int workers = 1;                  // in-process: societies composed on this many threads
   std::size_t societies = 1;        // DDS: societies to wait for before the first generation
   int domain = 0;
   std::optional<uint64_t> seed;     // overrides the config's

@@ -1,5 +1,8 @@
 #include "evolver_node/composer.hpp"
 
+#include <algorithm>
+#include <exception>
+
 namespace ihu::evolver {
 
 InProcessSociety::InProcessSociety(InProcessBus& bus, const RobotDescription& robot, Wiring wiring,
@@ -25,6 +28,50 @@ InProcessSociety::InProcessSociety(InProcessBus& bus, const RobotDescription& ro
 InProcessSociety::~InProcessSociety() {
   unit_endpoints_.clear();
   bridge_endpoint_.reset();
+}
+
+struct InProcessWorkers::Worker {
+  InProcessBus bus;
+  InProcessSociety society;
+  Farm farm;
+
+  Worker(const RobotDescription& robot, Wiring wiring)
+      : society(bus, robot, wiring, 0), farm(bus, FarmOptions{robot.name}) {
+    farm.wait_for_societies(1);
+  }
+};
+
+InProcessWorkers::InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers) {
+  for (int w = 0; w < std::max(workers, 1); ++w) workers_.push_back(std::make_unique<Worker>(robot, wiring));
+}
+
+InProcessWorkers::~InProcessWorkers() = default;
+
+std::vector<EpisodeResult> InProcessWorkers::evaluate(const std::vector<EvaluationRequest>& requests) {
+  const std::size_t n = workers_.size();
+  if (n == 1) return workers_[0]->farm.run(requests);
+  // deal the requests round-robin, run every share on its own thread, gather in order
+  std::vector<std::vector<EvaluationRequest>> shares(n);
+  for (std::size_t i = 0; i < requests.size(); ++i) shares[i % n].push_back(requests[i]);
+  std::vector<std::vector<EpisodeResult>> answers(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<std::thread> threads;
+  for (std::size_t w = 0; w < n; ++w) {
+    threads.emplace_back([&, w] {
+      try {
+        answers[w] = workers_[w]->farm.run(shares[w]);
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  std::vector<EpisodeResult> results(requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i) results[i] = std::move(answers[i % n][i / n]);
+  return results;
 }
 
 }  // namespace ihu::evolver

@@ -3,9 +3,12 @@
 // InProcessBus with no DDS at all. The only place where the evolver side meets Bullet.
 
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "bridge/bridge_driver.hpp"
+#include "evolver_node/evolution.hpp"
+#include "evolver_node/farm.hpp"
 #include "physics_node/physics_bridge.hpp"
 #include "society/ihu_unit.hpp"
 #include "society/inprocess_bus.hpp"
@@ -28,6 +31,20 @@ class InProcessSociety {
   std::unique_ptr<Endpoint> bridge_endpoint_;
   std::vector<std::unique_ptr<IhuUnit>> units_;
   std::vector<std::unique_ptr<Endpoint>> unit_endpoints_;
+};
+
+// N in-process societies, each with its own bus and farm on its own thread. Request i goes
+// to worker i % N; results come back in request order, so the outcome is the same for any N.
+class InProcessWorkers : public Evaluator {
+ public:
+  InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers);
+  ~InProcessWorkers() override;
+  std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& requests) override;
+  int workers() const { return static_cast<int>(workers_.size()); }
+
+ private:
+  struct Worker;
+  std::vector<std::unique_ptr<Worker>> workers_;
 };
 
 }  // namespace ihu::evolver

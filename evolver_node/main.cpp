@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   e->add_option("--config", evolve.config, "experiment config (protobuf text)")->required();
   e->add_option("--run-dir", evolve.run_dir, "output directory")->required();
   e->add_flag("--inprocess", evolve.inprocess, "compose the society in this process (no DDS)");
+  e->add_option("--workers", evolve.workers, "in-process: societies on this many threads");
   e->add_option("--societies", evolve.societies, "DDS societies to wait for");
   e->add_option("--domain", evolve.domain, "DDS domain id");
   e->add_option("--seed", evolve.seed, "override the config's seed");
