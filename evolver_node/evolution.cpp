@@ -106,11 +106,11 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     timing << g + 1 << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
     timing.flush();
     write_fitness_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
-    out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::fixed
-        << std::setprecision(4) << "  best " << stats.best << "  mean " << stats.mean
-        << "  best-ever " << stats.best_ever << std::setprecision(1) << "  evals/s "
-        << episodes / wall_g << "  elapsed " << elapsed << " s" << (stats.burst ? "  (burst)" : "")
-        << std::defaultfloat << std::endl;
+    // fitness to 4 significant digits: tasks differ by orders of magnitude (stand ~1e-5)
+    out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::setprecision(4)
+        << "  best " << stats.best << "  mean " << stats.mean << "  best-ever " << stats.best_ever
+        << std::fixed << std::setprecision(1) << "  evals/s " << episodes / wall_g << "  elapsed "
+        << elapsed << " s" << (stats.burst ? "  (burst)" : "") << std::defaultfloat << std::endl;
     summary.generations = g + 1;
     if (experiment.has_target_fitness() && stats.best_ever >= experiment.target_fitness()) {
       out << "evolve: target fitness " << experiment.target_fitness() << " reached" << std::endl;
