@@ -1,6 +1,7 @@
 #include "physics_node/world.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -497,6 +498,15 @@ void World::step() {
         (w.scratch_point_velocity[i] - w.point_velocity_m_s[i]) / w.settings.control_period_s;
   }
   std::swap(w.point_velocity_m_s, w.scratch_point_velocity);
+}
+
+double World::joint_position(std::size_t device) const {
+  const DeviceModel& d = impl_->model->devices().at(device);
+  if (d.type != schema::Device::JOINT_ANGLE && d.type != schema::Device::JOINT_POSITION &&
+      d.type != schema::Device::JOINT_VELOCITY) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return impl_->body->getJointPos(d.link - 1);
 }
 
 BaseState World::base() const {

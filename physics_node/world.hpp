@@ -60,6 +60,10 @@ class World {
   // Advances one control period.
   void step();
 
+  // The joint angle (rad) or travel (m) of a joint device, unclamped (read_devices clamps to
+  // the device range); NaN for a device without a joint.
+  double joint_position(std::size_t device) const;
+
   BaseState base() const;
   // True if any robot link touched a world box during the last step().
   bool touched_obstacle() const;

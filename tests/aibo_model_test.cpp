@@ -202,10 +202,13 @@ void expect_limits_hold(World& world, const std::vector<int>& commands, int tick
         EXPECT_LE(raw[i], d.max) << label << " tick " << t << " " << d.name;
         EXPECT_GE(raw[i], d.min) << label << " tick " << t << " " << d.name;
       } else if (d.type == schema::Device::JOINT_ANGLE) {
-        worst = std::max({worst, raw[i] - d.max, d.min - raw[i]});
+        // the joint itself, unclamped: the reading is clamped to the range and cannot show
+        // an overshoot
+        const double q = world.joint_position(i);
+        worst = std::max({worst, q - d.max, d.min - q});
         at_bound += (t == ticks - 1 && (raw[i] == d.max || raw[i] == d.min)) ? 1 : 0;
-        EXPECT_LE(raw[i], d.max + kTol) << label << " tick " << t << " " << d.name;
-        EXPECT_GE(raw[i], d.min - kTol) << label << " tick " << t << " " << d.name;
+        EXPECT_LE(q, d.max + kTol) << label << " tick " << t << " " << d.name;
+        EXPECT_GE(q, d.min - kTol) << label << " tick " << t << " " << d.name;
       }
     }
   }
