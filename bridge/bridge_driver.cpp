@@ -144,13 +144,17 @@ void BridgeDriver::send_frame() {
     frame_.outputs.clear();
   }
   progress_ = std::chrono::steady_clock::now();
+  stall_wait_ = stall_timeout_;
   endpoint_->send(frame_);
 }
 
 void BridgeDriver::on_idle(std::chrono::steady_clock::time_point now) {
-  if (!running_ || now - progress_ < stall_timeout_) return;
+  if (!running_ || now - progress_ < stall_wait_) return;
   ++resent_frames_;
   progress_ = now;
+  // back off while the tick stays stalled: a slow society is not a lossy one, and every
+  // repeat makes every IHU say its outputs again
+  stall_wait_ = std::min(2 * stall_wait_, std::chrono::milliseconds(1000));
   endpoint_->send(frame_);
 }
 
@@ -163,6 +167,7 @@ void BridgeDriver::on_output(const IhuOutput& o) {
   have_output_[o.device] = 1;
   outputs_[o.device] = o.value;
   progress_ = std::chrono::steady_clock::now();
+  stall_wait_ = stall_timeout_;
   if (++output_count_ < n_) return;
 
   // every IHU has spoken: actuate and advance one control period

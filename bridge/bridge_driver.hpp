@@ -7,8 +7,9 @@
 //   then send EpisodeResult(E) with the task's fitness and the episode's measurements.
 // Samples of another society, evaluation or tick are dropped and counted (ignored_samples).
 // Recovery: the tick topics may be best-effort. If a tick makes no progress for
-// `stall_timeout`, on_idle() sends its frame again; IHUs answer a repeated frame with their
-// last outputs (IhuUnit), so one lost sample costs a timeout, not the episode.
+// `stall_timeout` (doubling, up to 1 s, while it stays stalled), on_idle() sends its frame
+// again; IHUs answer a repeated frame with their last outputs (IhuUnit), so one lost sample
+// costs a timeout, not the episode.
 
 #include <chrono>
 #include <cstdint>
@@ -78,6 +79,7 @@ class BridgeDriver {
   SensorFrame frame_;                     // the frame of tick_, as sent
   std::chrono::steady_clock::time_point progress_;  // when frame_ was last sent
   std::chrono::milliseconds stall_timeout_{50};
+  std::chrono::milliseconds stall_wait_{50};       // stall_timeout_, doubled per repeat
   uint64_t resent_frames_ = 0;
 
   uint64_t ignored_ = 0;

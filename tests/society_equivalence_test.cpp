@@ -37,11 +37,16 @@ std::filesystem::path write_random_champion(const ScratchDir& dir, const std::st
   return file;
 }
 
-// The JSON line of `evolver_node evaluate`, minus the "mode" field that names the transport.
+// The JSON line of `evolver_node evaluate`, minus what describes the transport rather than
+// the episode: "mode", and "ignored_samples" (repeats after a stall on a loaded machine are
+// dropped and counted; they never change the result).
 std::string without_mode(std::string json) {
-  const auto a = json.find("\"mode\":");
-  const auto b = json.find(',', a);
-  return json.erase(a, b - a + 1);
+  for (const char* field : {"\"mode\":", "\"ignored_samples\":"}) {
+    const auto a = json.find(field);
+    const auto b = json.find(',', a);
+    json.erase(a, b - a + 1);
+  }
+  return json;
 }
 
 struct Episode {
