@@ -88,8 +88,11 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     for (std::size_t i = 0; i < results.size(); ++i) fitness[i / starts.size()] += results[i].fitness;
     for (double& f : fitness) f /= static_cast<double>(starts.size());
 
-    const bool improved = !esp.has_best() || *std::max_element(fitness.begin(), fitness.end()) > esp.best_fitness();
+    // ESP decides what counts as a new best; the champion file follows it
+    const bool had_best = esp.has_best();
+    const double best_before = esp.best_fitness();
     const esp::GenerationStats stats = esp.tell(fitness);
+    const bool improved = !had_best || esp.best_fitness() > best_before;
     summary.history.push_back(stats);
     summary.evaluations += results.size();
     if (improved) {
