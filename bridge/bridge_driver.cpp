@@ -45,6 +45,7 @@ EndpointSpec BridgeDriver::endpoint_spec() const {
   EndpointSpec spec;
   spec.name = "bridge:" + bridge_.robot_name();
   spec.society = society_;
+  spec.robot = bridge_.robot_name();
   spec.hears = {Topic::kReady, Topic::kEpisodeStart, Topic::kOutput};
   spec.says = {Topic::kManifest, Topic::kFrame, Topic::kEpisodeResult};
   return spec;
@@ -56,6 +57,7 @@ void BridgeDriver::attach(Endpoint* endpoint) {
 }
 
 void BridgeDriver::announce() {
+  announced_ = std::chrono::steady_clock::now();
   Manifest m;
   m.society = society_;
   m.robot = bridge_.robot_name();
@@ -63,7 +65,14 @@ void BridgeDriver::announce() {
   m.host = host_;
   m.complete = complete_;
   m.devices = bridge_.devices();
+  m.evaluation = in_hand() ? start_->evaluation : 0;
+  m.answered = answered_;
   endpoint_->send(m);
+}
+
+// waiting for its IHUs (no result begun for it yet) or running
+bool BridgeDriver::in_hand() const {
+  return running_ || (start_ && result_.evaluation != start_->evaluation);
 }
 
 void BridgeDriver::on_message(const Message& message) {
@@ -85,15 +94,18 @@ void BridgeDriver::on_ready(const IhuReady& r) {
     ++ignored_;
     return;
   }
-  if (r.evaluation == 0) {
-    up_[r.device] = 1;
-    if (!complete_ && std::all_of(up_.begin(), up_.end(), [](char c) { return c != 0; })) {
-      complete_ = true;
-      announce();
-    }
-    return;
+  // any IhuReady says the IHU is up: a restarted bridge hears the durable last sample of each
+  // IHU, which may name an evaluation
+  up_[r.device] = 1;
+  if (!complete_ && std::all_of(up_.begin(), up_.end(), [](char c) { return c != 0; })) {
+    complete_ = true;
+    announce();
   }
+  if (r.evaluation == 0) return;
   ready_for_[r.device] = r.evaluation;
+  if (in_hand() && !running_ && r.evaluation == start_->evaluation) {
+    progress_ = std::chrono::steady_clock::now();
+  }
   try_begin();
 }
 
@@ -103,11 +115,13 @@ void BridgeDriver::on_start(const EpisodeStart& s) {
     if (!running_ && result_.evaluation == s.evaluation) endpoint_->send(result_);
     return;
   }
-  if (running_) {
-    ++ignored_;  // one episode at a time; the evolver only sends to an idle society
-    return;
+  if (in_hand()) {
+    // the evolver gave up on the episode in hand (it only asks an idle society): drop it
+    ++replaced_;
+    running_ = false;
   }
   start_ = s;
+  progress_ = std::chrono::steady_clock::now();
   try_begin();
 }
 
@@ -148,15 +162,30 @@ void BridgeDriver::send_frame() {
   } else {
     frame_.outputs.clear();
   }
-  progress_ = std::chrono::steady_clock::now();
+  progress_ = resent_ = std::chrono::steady_clock::now();
   stall_wait_ = stall_timeout_;
   endpoint_->send(frame_);
 }
 
 void BridgeDriver::on_idle(std::chrono::steady_clock::time_point now) {
-  if (!running_ || now - progress_ < stall_wait_) return;
+  if (!endpoint_) return;
+  if (now - announced_ >= heartbeat_) announce();
+  if (in_hand() && now - progress_ >= abandon_after_) {
+    // name the IHUs the episode waits for
+    std::string silent;
+    const auto& devices = bridge_.devices();
+    for (std::size_t i = 0; i < n_; ++i) {
+      const bool missing = running_ ? !have_output_[i] : ready_for_[i] != start_->evaluation;
+      if (missing) silent += (silent.empty() ? "" : ", ") + devices[i].name;
+    }
+    const std::string waited = std::to_string(abandon_after_.count()) + " ms";
+    abandon(running_ ? "tick " + std::to_string(tick_) + ": no output from " + silent + " for " + waited
+                     : "no chromosome at " + silent + " after " + waited);
+    return;
+  }
+  if (!running_ || now - resent_ < stall_wait_) return;
   ++resent_frames_;
-  progress_ = now;
+  resent_ = now;
   // back off while the tick stays stalled: a slow society is not a lossy one, and every
   // repeat makes every IHU say its outputs again
   stall_wait_ = std::min(2 * stall_wait_, std::chrono::milliseconds(1000));
@@ -171,7 +200,7 @@ void BridgeDriver::on_output(const IhuOutput& o) {
   }
   have_output_[o.device] = 1;
   outputs_[o.device] = o.value;
-  progress_ = std::chrono::steady_clock::now();
+  progress_ = resent_ = std::chrono::steady_clock::now();
   stall_wait_ = stall_timeout_;
   if (++output_count_ < n_) return;
 
@@ -232,6 +261,22 @@ void BridgeDriver::on_output(const IhuOutput& o) {
   }
 }
 
+void BridgeDriver::abandon(const std::string& why) {
+  running_ = false;
+  ++lost_;
+  last_loss_ = "evaluation " + std::to_string(start_->evaluation) + " lost: " + why;
+  result_ = EpisodeResult{};
+  result_.society = society_;
+  result_.evaluation = start_->evaluation;
+  result_.ok = false;
+  result_.lost = true;
+  result_.error = why;
+  result_.ticks = tick_;
+  result_.ignored_samples = ignored_;
+  answered_ = result_.evaluation;
+  endpoint_->send(result_);
+}
+
 void BridgeDriver::finish(bool ok, const std::string& error) {
   running_ = false;
   ++episodes_;
@@ -273,6 +318,7 @@ void BridgeDriver::finish(bool ok, const std::string& error) {
     result_.measurements.insert(result_.measurements.end(), outcome.measurements.begin(),
                                 outcome.measurements.end());
   }
+  answered_ = result_.evaluation;
   endpoint_->send(result_);
 }
 

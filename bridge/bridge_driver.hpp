@@ -10,6 +10,13 @@
 // `stall_timeout` (doubling, up to 1 s, while it stays stalled), on_idle() sends its frame
 // again; IHUs answer a repeated frame with their last outputs (IhuUnit), so one lost sample
 // costs a timeout, not the episode.
+// Faults: an episode in hand that makes no progress for `abandon_after` (an IHU died, or never
+// got its chromosome) is abandoned and answered `lost`, naming the silent IHUs, so the evolver
+// asks again instead of waiting for its deadline. A new EpisodeStart replaces the episode in
+// hand (the evolver only sends one when it has given up on the old one, e.g. after its own
+// restart). Every `heartbeat` the manifest is announced again with the evaluation in hand: the
+// evolver's sign that the society lives. Any IhuReady marks its IHU up, so a restarted bridge
+// finds its IHUs from their durable last samples.
 
 #include <chrono>
 #include <cstdint>
@@ -36,7 +43,13 @@ class BridgeDriver {
   // Call now and then (every few ms) from the node's loop: re-sends a stalled frame.
   void on_idle(std::chrono::steady_clock::time_point now);
   void set_stall_timeout(std::chrono::milliseconds t) { stall_timeout_ = t; }
+  void set_abandon_after(std::chrono::milliseconds t) { abandon_after_ = t; }
+  void set_heartbeat(std::chrono::milliseconds t) { heartbeat_ = t; }
   uint64_t resent_frames() const { return resent_frames_; }
+  // episodes answered lost, and episodes replaced by a newer request; why the last was lost
+  uint64_t lost_episodes() const { return lost_; }
+  uint64_t replaced_episodes() const { return replaced_; }
+  const std::string& last_loss() const { return last_loss_; }
 
   bool complete() const { return complete_; }
   uint64_t ignored_samples() const { return ignored_; }
@@ -47,9 +60,11 @@ class BridgeDriver {
   void on_start(const EpisodeStart& s);
   void on_output(const IhuOutput& o);
   void announce();
+  bool in_hand() const;
   void try_begin();
   void send_frame();
   void finish(bool ok, const std::string& error);
+  void abandon(const std::string& why);
 
   uint32_t society_;
   Wiring wiring_;
@@ -77,10 +92,20 @@ class BridgeDriver {
   std::unique_ptr<Odometry> odometry_;
 
   SensorFrame frame_;                     // the frame of tick_, as sent
-  std::chrono::steady_clock::time_point progress_;  // when frame_ was last sent
+  // the last sign of progress of the episode in hand: its start, an IHU ready, a frame
+  // sent, an output heard
+  std::chrono::steady_clock::time_point progress_;
+  std::chrono::steady_clock::time_point resent_;   // when frame_ was last sent
   std::chrono::milliseconds stall_timeout_{50};
   std::chrono::milliseconds stall_wait_{50};       // stall_timeout_, doubled per repeat
+  std::chrono::milliseconds abandon_after_{5000};
+  std::chrono::milliseconds heartbeat_{1000};
+  std::chrono::steady_clock::time_point announced_;
   uint64_t resent_frames_ = 0;
+  uint64_t answered_ = 0;                 // the last evaluation answered
+  uint64_t lost_ = 0;
+  uint64_t replaced_ = 0;
+  std::string last_loss_;
 
   uint64_t ignored_ = 0;
   uint64_t episodes_ = 0;

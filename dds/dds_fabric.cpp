@@ -1,8 +1,11 @@
 #include "dds/dds_fabric.hpp"
 
+#include <unistd.h>
+
 #include <array>
 #include <atomic>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -58,8 +61,10 @@ void with_topic(Topic t, F&& f) {
   });
 }
 
-std::string partition_of(Topic t, uint32_t society) {
-  return t == Topic::kManifest ? "ihu_announce" : "ihu_s" + std::to_string(society);
+// "ihu_<pool>_announce" for the manifest, "ihu_<pool>_<robot>_s<K>" for the rest
+std::string partition_of(const std::string& pool, Topic t, const EndpointSpec& spec) {
+  if (t == Topic::kManifest) return "ihu_" + pool + "_announce";
+  return "ihu_" + pool + "_" + spec.robot + "_s" + std::to_string(spec.society);
 }
 
 }  // namespace
@@ -67,6 +72,11 @@ std::string partition_of(Topic t, uint32_t society) {
 std::filesystem::path default_profiles_file() {
   if (const char* env = std::getenv("IHU_DDS_PROFILES")) return env;
   return std::filesystem::path(IHU_SOURCE_DIR) / "dds" / "ihu_profiles.xml";
+}
+
+std::string default_pool() {
+  const char* env = std::getenv("IHU_POOL");
+  return env != nullptr ? env : "default";
 }
 
 int default_domain() {
@@ -77,9 +87,11 @@ int default_domain() {
 struct DdsFabric::Impl {
   fdds::DomainParticipant* participant = nullptr;
   std::string participant_profile;  // "<it>_<topic>_writer" overrides "ihu_<topic>_writer"
+  std::string pool;
   std::array<fdds::Topic*, kTopicCount> topics{};
   SerialExecutor executor;
   std::atomic<uint64_t> next_id{1};
+  std::atomic<uint64_t> failed_writes{0};
   std::mutex entities;  // creation / deletion of DDS entities
 
   fdds::Topic* topic(Topic t) {
@@ -148,7 +160,7 @@ class DdsEndpoint : public Endpoint {
         inbox_(std::make_shared<Inbox>()) {
     inbox_->receiver = std::move(receiver);
     for (Topic t : spec.says) {
-      fdds::Publisher* pub = publisher(partition_of(t, spec.society));
+      fdds::Publisher* pub = publisher(partition_of(fabric_.pool, t, spec));
       fdds::DataWriterQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_writer";
       if (pub->get_datawriter_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
@@ -157,9 +169,10 @@ class DdsEndpoint : public Endpoint {
       }
       writers_[static_cast<std::size_t>(t)] = pub->create_datawriter(fabric_.topic(t), qos);
       if (!writers_[static_cast<std::size_t>(t)]) throw std::runtime_error("cannot create writer " + profile);
+      writer_qos_[static_cast<std::size_t>(t)] = qos;
     }
     for (Topic t : spec.hears) {
-      fdds::Subscriber* sub = subscriber(partition_of(t, spec.society));
+      fdds::Subscriber* sub = subscriber(partition_of(fabric_.pool, t, spec));
       fdds::DataReaderQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_reader";
       if (sub->get_datareader_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
@@ -202,12 +215,29 @@ class DdsEndpoint : public Endpoint {
     const Topic t = topic_of(message);
     fdds::DataWriter* w = writers_[static_cast<std::size_t>(t)];
     if (w == nullptr) return;  // not a topic this endpoint says
-    std::visit(
-        [w](const auto& m) {
-          auto wire = to_dds(m);
-          w->write(&wire);
-        },
-        message);
+    try {
+      std::visit(
+          [w](const auto& m) {
+            auto wire = to_dds(m);
+            w->write(&wire);
+          },
+          message);
+    } catch (const std::exception& error) {
+      // Fast DDS throws when a reader died (SIGKILL) holding a lock of the shared memory this
+      // writer notifies it through ("Interprocess mutex timeout ... owner died"); every later
+      // write would fail the same way. The sample is lost, as on a lossy network (the
+      // protocol repeats what it needs), and the writer is replaced by a fresh one, with fresh
+      // segments, that the living readers match within milliseconds. The poisoned writer is
+      // retired, not deleted: deleting it would wait on the dead reader's lock.
+      std::cerr << "dds: writing " << topic_name(t) << " failed (" << error.what()
+                << "); the sample is lost and the writer replaced" << std::endl;
+      fdds::Publisher* pub = publisher(partition_of(fabric_.pool, t, spec_));
+      fdds::DataWriter* fresh = pub->create_datawriter(fabric_.topic(t), writer_qos_[static_cast<std::size_t>(t)]);
+      if (fresh != nullptr) {
+        retired_.push_back(w);
+        writers_[static_cast<std::size_t>(t)] = fresh;
+      }
+    }
   }
 
   void start() override {
@@ -267,6 +297,8 @@ class DdsEndpoint : public Endpoint {
   std::map<std::string, fdds::Publisher*> publishers_;
   std::map<std::string, fdds::Subscriber*> subscribers_;
   std::array<fdds::DataWriter*, kTopicCount> writers_{};
+  std::array<fdds::DataWriterQos, kTopicCount> writer_qos_{};
+  std::vector<fdds::DataWriter*> retired_;  // poisoned by a dead reader; never deleted
   std::array<fdds::DataReader*, kTopicCount> readers_{};
   std::array<std::unique_ptr<Listener>, kTopicCount> listeners_{};
 };
@@ -274,6 +306,7 @@ class DdsEndpoint : public Endpoint {
 }  // namespace
 
 DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()) {
+  impl_->pool = parse_pool(options.pool, "pool");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   const auto file = options.profiles.empty() ? default_profiles_file() : options.profiles;
   if (factory->load_XML_profiles_file(file.string()) != ReturnCode_t::RETCODE_OK) {
@@ -290,7 +323,22 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
   }
   qos.name(options.name);
   impl_->participant_profile = profile;
-  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  // The participant id picks this process's shared-memory ports. Fast DDS 2.9 gives a new
+  // participant the lowest free id, so a process restarted after a crash takes the dead one's
+  // ports, "cleans" them as zombies and the living peers, which still have the old segments
+  // mapped, write into memory nobody reads (eProsima/Fast-DDS#4728, fixed after 2.9): the
+  // restarted process hears nothing. An id drawn from the PID makes that a 1-in-119 event;
+  // a taken id is moved on by Fast DDS itself. IHU_DDS_PARTICIPANT_ID forces one.
+  // Several fabrics of one process (tests) take the next ids.
+  static std::atomic<uint32_t> fabrics_made{0};
+  const char* forced = std::getenv("IHU_DDS_PARTICIPANT_ID");
+  for (int attempt = 0; attempt < 119 && impl_->participant == nullptr; ++attempt) {
+    qos.wire_protocol().participant_id =
+        forced != nullptr ? std::atoi(forced)
+                          : static_cast<int32_t>((static_cast<uint32_t>(::getpid()) * 7919u + fabrics_made++) % 119u);
+    impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+    if (forced != nullptr) break;
+  }
   if (impl_->participant == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(options.domain));

@@ -1,7 +1,8 @@
 #pragma once
 // The society over Fast DDS: one DomainParticipant per process, one topic per message kind,
-// tick-path topics partitioned per society ("ihu_s<K>"), the manifest shared by all
-// ("ihu_announce"). QoS comes from the XML profiles (dds/ihu_profiles.xml). Every receiver of
+// partitioned by pool (one experiment's societies and evolver): the tick-path topics per
+// robot and society ("ihu_<pool>_<robot>_s<K>"), the manifest shared by the pool
+// ("ihu_<pool>_announce"). QoS comes from the XML profiles (dds/ihu_profiles.xml). Every receiver of
 // the process runs on one SerialExecutor, in the listener thread that delivered the sample.
 
 #include <filesystem>
@@ -17,12 +18,15 @@ struct DdsOptions {
   std::filesystem::path profiles;          // XML file; empty: default_profiles_file()
   std::string participant_profile;         // empty: $IHU_DDS_PARTICIPANT or "ihu_participant"
   std::string name = "ihu";                // participant name, for tools
+  std::string pool = "default";            // checked with parse_pool
 };
 
 // $IHU_DDS_PROFILES, else dds/ihu_profiles.xml of the source tree.
 std::filesystem::path default_profiles_file();
 // $IHU_DOMAIN, else 0.
 int default_domain();
+// $IHU_POOL, else "default".
+std::string default_pool();
 
 class DdsFabric : public Fabric {
  public:

@@ -17,6 +17,8 @@ ihu_dds::Manifest to_dds(const Manifest& m) {
   d.wiring(wiring_name(m.wiring));
   d.host(bounded(m.host, 64));
   d.complete(m.complete);
+  d.evaluation(m.evaluation);
+  d.answered(m.answered);
   for (const DeviceInfo& dev : m.devices) {
     ihu_dds::DeviceInfo i;
     i.name(bounded(dev.name, 48));
@@ -38,6 +40,8 @@ Manifest from_dds(const ihu_dds::Manifest& d) {
   m.wiring = d.wiring().to_string() == "mesh" ? Wiring::kMesh : Wiring::kRelay;
   m.host = d.host().to_string();
   m.complete = d.complete();
+  m.evaluation = d.evaluation();
+  m.answered = d.answered();
   for (const auto& i : d.devices()) {
     DeviceInfo dev;
     dev.name = i.name().to_string();
@@ -170,7 +174,7 @@ ihu_dds::EpisodeResult to_dds(const EpisodeResult& m) {
   d.evaluation(m.evaluation);
   d.tick(m.ticks);
   d.fitness(m.fitness);
-  d.status(m.ok ? 0 : 1);
+  d.status(m.ok ? 0 : m.lost ? 2 : 1);
   d.error(bounded(m.error, 256));
   d.trajectory_digest(m.trajectory_digest);
   d.ignored_samples(m.ignored_samples);
@@ -192,6 +196,7 @@ EpisodeResult from_dds(const ihu_dds::EpisodeResult& d) {
   m.ticks = d.tick();
   m.fitness = d.fitness();
   m.ok = d.status() == 0;
+  m.lost = d.status() == 2;
   m.error = d.error().to_string();
   m.trajectory_digest = d.trajectory_digest();
   m.ignored_samples = d.ignored_samples();

@@ -109,16 +109,19 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
     out << "evolve: in-process, " << evaluator.workers() << " worker thread(s)" << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evolver"});
-    Farm farm(fabric, FarmOptions{robot.name});
+    dds::DdsFabric fabric({options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool")});
+    Farm farm(fabric, dds_farm_options(robot.name));
     out << "evolve: waiting for " << options.societies << " societ" << (options.societies == 1 ? "y" : "ies")
-        << " of robot " << robot.name << " on DDS domain " << options.domain << std::endl;
+        << " of robot " << robot.name << " on DDS domain " << options.domain << ", pool " << options.pool
+        << std::endl;
     farm.wait_for_societies(options.societies);
     FarmEvaluator evaluator(farm);
     summary = evolve(experiment, robot, evaluator, evo);
-    out << "evolve: " << farm.counters().dispatched << " evaluations dispatched, "
-        << farm.counters().timeouts << " timed out, " << farm.counters().late_results
-        << " late results dropped" << std::endl;
+    const FarmCounters& c = farm.counters();
+    out << "evolve: " << c.dispatched << " evaluations dispatched, " << c.lost << " lost and re-sent, "
+        << c.silent << " re-sent from silent societies, " << c.timeouts << " past their deadline, "
+        << c.late_results << " late results dropped, " << c.returned << " societies back after a fault, "
+        << c.foreign_societies << " societies of other robots ignored" << std::endl;
   }
   out << "evolve: done, " << summary.generations << " generations, " << summary.evaluations
       << " episodes in " << std::fixed << std::setprecision(1) << summary.wall_s << " s; best fitness "
@@ -169,8 +172,8 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     farm.wait_for_societies(1);
     result = farm.run({request}).front();
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate"});
-    Farm farm(fabric, FarmOptions{champion.robot.name});
+    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool")});
+    Farm farm(fabric, dds_farm_options(champion.robot.name));
     farm.wait_for_societies(1);
     mode = "dds";
     result = farm.run({request}).front();

@@ -17,6 +17,7 @@ struct EvolveOptions {
   int workers = 1;                  // in-process: societies composed on this many threads
   std::size_t societies = 1;        // DDS: societies to wait for before the first generation
   int domain = 0;
+  std::string pool = "default";     // DDS: the pool of societies to use
   std::optional<uint64_t> seed;     // overrides the config's
   std::optional<int> generations;   // overrides the config's
 };
@@ -26,6 +27,7 @@ struct EvaluateOptions {
   bool inprocess = false;
   std::string wiring;               // in-process wiring; empty: the champion's experiment's
   int domain = 0;
+  std::string pool = "default";
   std::optional<uint64_t> seed;
   std::string start;                // "x,y,yaw" in m, m, rad
   std::string pose;                 // a named pose of the robot

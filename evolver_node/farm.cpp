@@ -10,15 +10,25 @@ namespace ihu::evolver {
 
 using Clock = std::chrono::steady_clock;
 
+FarmOptions dds_farm_options(const std::string& robot) {
+  FarmOptions o;
+  o.robot = robot;
+  o.lease = std::chrono::milliseconds(4000);  // four heartbeats
+  return o;
+}
+
 struct Farm::Society {
   Manifest manifest;
   std::unique_ptr<Endpoint> endpoint;  // opened from the caller's thread, never a receiver
   bool alive = true;
   uint64_t busy = 0;                   // evaluation id in flight, 0 when idle
   Clock::time_point deadline;
+  Clock::time_point sent;              // when `busy` was dispatched
+  Clock::time_point heard;             // the last manifest
+  Clock::time_point rest_until;
 
   bool ready() const {
-    return endpoint && alive && busy == 0 &&
+    return endpoint && alive && busy == 0 && Clock::now() >= rest_until &&
            endpoint->matched_readers(Topic::kChromosome) >= static_cast<int>(manifest.devices.size()) &&
            endpoint->matched_readers(Topic::kEpisodeStart) >= 1;
   }
@@ -48,12 +58,21 @@ Farm::~Farm() {
 
 void Farm::on_manifest(const Manifest& m) {
   if (m.robot != options_.robot) {
-    ++counters_.foreign_manifests;
+    foreign_.insert({m.robot, m.society});
+    counters_.foreign_societies = foreign_.size();
     return;
   }
   auto& slot = societies_[m.society];
   if (!slot) slot = std::make_unique<Society>();
   slot->manifest = m;
+  slot->heard = Clock::now();
+  if (!slot->alive && m.complete) {
+    slot->alive = true;
+    ++counters_.returned;
+    std::clog << "farm: society " << m.society << " (host " << m.host << ") heard again; back in use"
+              << std::endl;
+    if (batch_ != nullptr) dispatch();
+  }
 }
 
 std::size_t Farm::societies() const {
@@ -84,6 +103,7 @@ void Farm::wait_for_societies(std::size_t count) {
       EndpointSpec spec;
       spec.name = "evolver:society" + std::to_string(id);
       spec.society = id;
+      spec.robot = options_.robot;
       spec.hears = {Topic::kEpisodeResult};
       spec.says = {Topic::kChromosome, Topic::kEpisodeStart};
       auto endpoint = fabric_.open(spec, [this](const Message& m) {
@@ -128,7 +148,8 @@ void Farm::dispatch() {
     start.evaluation = evaluation;
     s->endpoint->send(start);
     s->busy = evaluation;
-    s->deadline = Clock::now() + options_.deadline_base +
+    s->sent = Clock::now();
+    s->deadline = s->sent + options_.deadline_base +
                   std::chrono::duration_cast<Clock::duration>(options_.deadline_per_tick * start.ticks);
     in_flight_[evaluation] = index;
     ++counters_.dispatched;
@@ -142,10 +163,21 @@ void Farm::on_result(const EpisodeResult& r) {
     return;
   }
   const std::size_t index = it->second;
-  in_flight_.erase(it);
-  if (auto s = societies_.find(r.society); s != societies_.end() && s->second->busy == r.evaluation) {
-    s->second->busy = 0;
+  auto s = societies_.find(r.society);
+  if (s == societies_.end() || s->second->busy != r.evaluation) {
+    ++counters_.late_results;  // an answer from a society that was not asked: not ours
+    return;
   }
+  if (r.lost) {
+    ++counters_.lost;
+    take_back(r.society, *s->second, "lost evaluation " + std::to_string(r.evaluation) + " (" + r.error + ")",
+              false);
+    s->second->rest_until = Clock::now() + options_.rest_after_loss;
+    dispatch();
+    return;
+  }
+  in_flight_.erase(it);
+  s->second->busy = 0;
   if (!r.ok) {
     failure_ = "society " + std::to_string(r.society) + ": episode failed: " + r.error;
   }
@@ -155,12 +187,80 @@ void Farm::on_result(const EpisodeResult& r) {
   dispatch();
 }
 
+void Farm::take_back(uint32_t id, Society& s, const std::string& why, bool dead) {
+  const auto it = in_flight_.find(s.busy);
+  std::clog << "farm: society " << id << " " << why << "; evaluation re-sent" << (dead ? "; society given up until heard again" : "")
+            << std::endl;
+  if (it != in_flight_.end()) {
+    const std::size_t index = it->second;
+    in_flight_.erase(it);
+    pending_.insert(pending_.begin(), index);
+    if (++losses_[index] >= options_.max_losses) {
+      failure_ = "evaluation of request " + std::to_string(index) + " lost " + std::to_string(losses_[index]) +
+                 " times; the last: society " + std::to_string(id) + " " + why;
+    }
+  }
+  s.busy = 0;
+  if (dead) s.alive = false;
+}
+
+void Farm::check_liveness() {
+  const auto now = Clock::now();
+  using std::chrono::duration_cast;
+  using std::chrono::milliseconds;
+  for (auto& [id, s] : societies_) {
+    if (!s->endpoint) continue;
+    const bool silent = options_.lease.count() > 0 && now - s->heard > options_.lease;
+    if (s->busy != 0) {
+      if (now >= s->deadline) {
+        ++counters_.timeouts;
+        take_back(id, *s, "did not answer evaluation " + std::to_string(s->busy) + " by its deadline", true);
+      } else if (silent) {
+        ++counters_.silent;
+        take_back(id, *s,
+                  "silent for " + std::to_string(duration_cast<milliseconds>(now - s->heard).count()) +
+                      " ms during evaluation " + std::to_string(s->busy),
+                  true);
+      } else if (options_.lease.count() > 0 && now - s->sent > options_.lease && s->heard - s->sent > options_.lease / 2 &&
+                 s->manifest.evaluation != s->busy) {
+        // heartbeats since the dispatch, and none says the evaluation is in hand: its start
+        // or chromosomes went nowhere (e.g. to a process that died before it was
+        // undiscovered), or its answer was lost on the way
+        ++counters_.lost;
+        take_back(id, *s,
+                  s->manifest.answered == s->busy
+                      ? "answered evaluation " + std::to_string(s->busy) + " but the answer never came"
+                      : "did not take up evaluation " + std::to_string(s->busy),
+                  false);
+        s->rest_until = now + options_.rest_after_loss;
+      }
+    } else if (silent && s->alive) {
+      s->alive = false;
+      std::clog << "farm: society " << id << " silent for "
+                << duration_cast<milliseconds>(now - s->heard).count() << " ms; given up until heard again"
+                << std::endl;
+    }
+  }
+  const bool any = std::any_of(societies_.begin(), societies_.end(),
+                               [](const auto& kv) { return kv.second->alive && kv.second->endpoint; });
+  if (any) {
+    none_alive_ = false;
+  } else if (!none_alive_) {
+    none_alive_ = true;
+    none_alive_since_ = now;
+  } else if (now - none_alive_since_ > options_.discovery_timeout) {
+    failure_ = "no society of robot " + options_.robot + " answered for " +
+               std::to_string(options_.discovery_timeout.count() / 1000) + " s";
+  }
+}
+
 std::vector<EpisodeResult> Farm::run(const std::vector<EvaluationRequest>& requests) {
   fabric_.spin_until(
       [&] {
         batch_ = &requests;
         results_.assign(requests.size(), EpisodeResult{});
         done_.assign(requests.size(), 0);
+        losses_.assign(requests.size(), 0);
         pending_.clear();
         for (std::size_t i = 0; i < requests.size(); ++i) pending_.push_back(i);
         in_flight_.clear();
@@ -175,26 +275,10 @@ std::vector<EpisodeResult> Farm::run(const std::vector<EvaluationRequest>& reque
         [&] { return done_count_ == requests.size() || !failure_.empty(); },
         std::chrono::milliseconds(200));
     if (finished) break;
-    // deadlines: a silent society loses its evaluation, which goes elsewhere
+    // deadlines and heartbeats: a silent society loses its evaluation, which goes elsewhere
     fabric_.spin_until(
         [&] {
-          const auto now = Clock::now();
-          for (auto& [id, s] : societies_) {
-            if (s->busy == 0 || now < s->deadline) continue;
-            ++counters_.timeouts;
-            const auto it = in_flight_.find(s->busy);
-            std::clog << "farm: society " << id << " did not answer evaluation " << s->busy
-                      << " in time; dropped, evaluation re-sent" << std::endl;
-            if (it != in_flight_.end()) {
-              pending_.insert(pending_.begin(), it->second);
-              in_flight_.erase(it);
-            }
-            s->busy = 0;
-            s->alive = false;
-          }
-          const bool any = std::any_of(societies_.begin(), societies_.end(),
-                                       [](const auto& kv) { return kv.second->alive && kv.second->endpoint; });
-          if (!any) failure_ = "no society of robot " + options_.robot + " is left";
+          check_liveness();
           dispatch();
           return true;
         },

@@ -2,14 +2,19 @@
 // The evolver's side of the society protocol: it finds the societies of a robot by their
 // manifests and hands evaluations to idle ones. For each evaluation it pushes one chromosome
 // per IHU and an EpisodeStart to the bridge, then collects the EpisodeResult, keyed by
-// evaluation id. Results come back in request order, whichever society ran which request.
-// A society that does not answer within the deadline is dropped and its request re-sent
-// elsewhere; late or duplicate results are dropped and counted.
+// evaluation id. Results come back in request order, whichever society ran which request,
+// so the outcome does not depend on how many societies there are or which answered first.
+// Faults: an evaluation goes back to the queue (and to the next idle society, under a new
+// evaluation id) when its society answers it `lost`, does not take it up, falls silent
+// (no heartbeat manifest for `lease`) or misses the episode's deadline. A silent or late
+// society is not used until it is heard again (a restarted bridge announces itself).
+// Late or duplicate results are dropped and counted; nothing is counted twice.
 
 #include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -27,17 +32,33 @@ struct EvaluationRequest {
 
 struct FarmOptions {
   std::string robot;
+  // how long to wait for the societies at start-up, and for one to come back when none is left
   std::chrono::milliseconds discovery_timeout{60000};
   // deadline of one episode = base + per_tick * ticks
   std::chrono::milliseconds deadline_base{20000};
   std::chrono::microseconds deadline_per_tick{20000};
+  // liveness, for societies that can die (processes): a society not heard for `lease` is
+  // taken for dead, and one that has not taken up its evaluation `lease` after it was sent
+  // loses it. 0 turns both off (in-process societies have no heartbeat and cannot die).
+  std::chrono::milliseconds lease{0};
+  // a society that lost an evaluation rests this long before it gets another (time for a
+  // restarted IHU to be discovered)
+  std::chrono::milliseconds rest_after_loss{1000};
+  // a request lost this many times fails the run
+  int max_losses = 20;
 };
+
+// The liveness settings for DDS societies (bridges beat every second).
+FarmOptions dds_farm_options(const std::string& robot);
 
 struct FarmCounters {
   uint64_t dispatched = 0;
   uint64_t late_results = 0;   // unknown, duplicate or timed-out evaluation ids
-  uint64_t timeouts = 0;
-  uint64_t foreign_manifests = 0;
+  uint64_t timeouts = 0;       // episodes past their deadline
+  uint64_t silent = 0;         // evaluations of a society that fell silent
+  uint64_t lost = 0;           // evaluations answered lost, or never taken up
+  uint64_t returned = 0;       // societies heard again after being given up
+  uint64_t foreign_societies = 0;  // societies of another robot, never used
 };
 
 class Farm {
@@ -60,6 +81,10 @@ class Farm {
   void on_manifest(const Manifest& m);
   void on_result(const EpisodeResult& r);
   void dispatch();
+  void check_liveness();
+  // puts the evaluation in flight at society s back in the queue; `dead`: s is not used
+  // until heard again
+  void take_back(uint32_t id, Society& s, const std::string& why, bool dead);
 
   Fabric& fabric_;
   FarmOptions options_;
@@ -70,10 +95,14 @@ class Farm {
   const std::vector<EvaluationRequest>* batch_ = nullptr;
   std::vector<EpisodeResult> results_;
   std::vector<char> done_;
+  std::vector<int> losses_;                 // per request
   std::vector<std::size_t> pending_;        // request indices not yet dispatched
   std::map<uint64_t, std::size_t> in_flight_; // evaluation id -> request index
   std::size_t done_count_ = 0;
   std::string failure_;
+  std::chrono::steady_clock::time_point none_alive_since_{};
+  bool none_alive_ = false;
+  std::set<std::pair<std::string, uint32_t>> foreign_;
   uint64_t next_evaluation_;
   FarmCounters counters_;
 };

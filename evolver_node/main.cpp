@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   cli.require_subcommand(1);
   ihu::evolver::EvolveOptions evolve;
   evolve.domain = ihu::dds::default_domain();
+  evolve.pool = ihu::dds::default_pool();
   auto* e = cli.add_subcommand("evolve", "evolve a society; writes champion, CSV and plot to the run dir");
   e->add_option("--config", evolve.config, "experiment config (protobuf text)");
   e->add_option("--run-dir", evolve.run_dir, "output directory");
@@ -24,16 +25,19 @@ int main(int argc, char** argv) {
   e->add_option("--workers", evolve.workers, "in-process: societies on this many threads");
   e->add_option("--societies", evolve.societies, "DDS societies to wait for");
   e->add_option("--domain", evolve.domain, "DDS domain id");
+  e->add_option("--pool", evolve.pool, "DDS: use the societies of this pool (default: $IHU_POOL or 'default')");
   e->add_option("--seed", evolve.seed, "override the config's seed");
   e->add_option("--generations", evolve.generations, "override the config's generation count");
 
   ihu::evolver::EvaluateOptions evaluate;
   evaluate.domain = ihu::dds::default_domain();
+  evaluate.pool = ihu::dds::default_pool();
   auto* v = cli.add_subcommand("evaluate", "run one episode of a champion; prints one JSON line");
   v->add_option("--champion", evaluate.champion, "champion file")->required();
   v->add_flag("--inprocess", evaluate.inprocess, "compose the society in this process (no DDS)");
   v->add_option("--wiring", evaluate.wiring, "in-process wiring: mesh or relay");
   v->add_option("--domain", evaluate.domain, "DDS domain id");
+  v->add_option("--pool", evaluate.pool, "DDS: use a society of this pool");
   v->add_option("--seed", evaluate.seed, "episode seed");
   v->add_option("--start", evaluate.start, "start x,y,yaw (m, m, rad)");
   v->add_option("--pose", evaluate.pose, "named start pose of the robot");

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   cli.add_option("--society", options.society, "society id")->required();
   cli.add_option("--wiring", wiring, "mesh or relay");
   cli.add_option("--domain", domain, "DDS domain id");
+  std::string pool = ihu::dds::default_pool();
+  cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
   CLI11_PARSE(cli, argc, argv);
   try {
     options.wiring = ihu::parse_wiring(wiring, "--wiring");
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
       throw ihu::InputError(robot.spec_file.string(), "device", "robot has no such device",
                             options.device);
     }
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "ihu_" + options.device});
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "ihu_" + options.device, ihu::parse_pool(pool, "--pool")});
     ihu::IhuApp app(fabric, options);
     std::cout << "ihu_node " << options.device << ": society " << options.society << ", "
               << wiring << " wiring, domain " << domain << std::endl;

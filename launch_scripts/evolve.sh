@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # Starts K societies and the evolver over Fast DDS; shows the evolver's progress; when it ends
 # (or on Ctrl-C / TERM) stops every child it started, by PID. Each process logs to its own
-# file in the run directory.
+# file in the run directory. Supervised: a dead ihu_node or bridge is started again (the
+# evolver re-sends the evaluation it lost), a dead evolver too, from its last checkpoint; the
+# run's result is the same as if nothing had died.
 #   evolve.sh --config FILE [--societies K] [--wiring mesh|relay] [--run-dir DIR] [--domain D]
-#             [-- more evolver_node evolve flags, e.g. --seed 3 --generations 10]
+#             [--pool P] [-- more evolver_node evolve flags, e.g. --seed 3 --generations 10]
 #   evolve.sh --resume RUN_DIR [--societies K] [--wiring mesh|relay] [--domain D] [-- ...]
 #             continues a run from its checkpoint (any number of societies: same result)
+# The pool (default: one of this launcher's own) keeps other experiments on the domain apart.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-config="" resume="" societies=1 wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" extra=()
+config="" resume="" societies=1 wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" extra=() pool=""
 while [ $# -gt 0 ]; do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -18,8 +21,9 @@ while [ $# -gt 0 ]; do
     --wiring) wiring=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
+    --pool) pool=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "evolve.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -38,6 +42,8 @@ else
 fi
 [[ $societies =~ ^[1-9][0-9]*$ ]] || { echo "evolve.sh: --societies: must be a positive integer (value '$societies')" >&2; exit 2; }
 case $wiring in mesh|relay) ;; *) echo "evolve.sh: --wiring: must be mesh or relay (value '$wiring')" >&2; exit 2 ;; esac
+[ -n "$pool" ] || pool=evolve$$
+ihu_check_pool "$pool"
 [ -n "$run_dir" ] || run_dir=$IHU_ROOT/runs/evolve_$(date +%Y%m%d_%H%M%S)
 mkdir -p "$run_dir"
 ihu_need_binaries
@@ -45,18 +51,65 @@ ihu_need_binaries
 robot=$(sed -n 's/^[[:space:]]*robot:[[:space:]]*"\([^"]*\)".*/\1/p' "$robot_file" | head -n 1)
 [ -n "$robot" ] || { echo "$robot_file: robot: must be set" >&2; exit 2; }
 
-trap 'ihu_stop_children; exit 130' INT TERM
+# a restarted evolver continues from the checkpoint, without the flags --resume refuses
+resume_extra=()
+for ((i = 0; i < ${#extra[@]}; i++)); do
+  case ${extra[$i]} in
+    --seed) i=$((i + 1)) ;;
+    --seed=*) ;;
+    *) resume_extra+=("${extra[$i]}") ;;
+  esac
+done
+
+tail_pid=""
+trap '[ -n "$tail_pid" ] && kill "$tail_pid" 2>/dev/null; ihu_stop_children; exit 130' INT TERM
 for ((k = 0; k < societies; k++)); do
-  ihu_start_society "$robot" "$k" "$wiring" "$domain" "$run_dir"
+  ihu_start_society "$robot" "$k" "$wiring" "$domain" "$run_dir" "$pool"
 done
 ihu_spawn "$run_dir/evolver.log" "$IHU_BIN/evolver_node" evolve "${start[@]}" \
-  --societies "$societies" --domain "$domain" "${extra[@]}"
+  --societies "$societies" --domain "$domain" --pool "$pool" "${extra[@]}"
 evolver=${IHU_CHILDREN[-1]}
+evolver_started=$SECONDS evolver_quick=0
 ihu_log "evolver pid $evolver, log $run_dir/evolver.log"
-tail -n +1 -f --pid="$evolver" "$run_dir/evolver.log" &
+touch "$run_dir/evolver.log"  # tail must not look before the evolver has made it
+tail -n +1 -F --pid=$$ "$run_dir/evolver.log" 2>/dev/null &
 tail_pid=$!
 status=0
-wait "$evolver" || status=$?
-wait "$tail_pid" 2>/dev/null || true
+while :; do
+  if ! kill -0 "$evolver" 2>/dev/null; then
+    status=0
+    wait "$evolver" || status=$?
+    # done, or bad input: nothing to restart
+    [ $status -eq 0 ] || [ $status -eq 2 ] && break
+    if [ $((SECONDS - evolver_started)) -lt 10 ]; then evolver_quick=$((evolver_quick + 1)); else evolver_quick=0; fi
+    if [ $evolver_quick -ge "$IHU_CRASH_LOOP" ]; then
+      ihu_log "supervisor: the evolver died $IHU_CRASH_LOOP times in a row within 10 s of its start; giving up"
+      break
+    fi
+    if [ -f "$run_dir/checkpoint.pb" ]; then
+      again=(--resume "$run_dir" "${resume_extra[@]}")
+    else
+      again=("${start[@]}" "${extra[@]}")  # died before its first checkpoint: from the start
+    fi
+    printf '\n=== %s supervisor: evolver pid %s ended (%s); restarting ===\n' "$(date +%H:%M:%S)" "$evolver" \
+      "$(ihu_describe_status "$status")" >>"$run_dir/evolver.log"
+    "$IHU_BIN/evolver_node" evolve "${again[@]}" --societies "$societies" --domain "$domain" \
+      --pool "$pool" >>"$run_dir/evolver.log" 2>&1 &
+    for i in "${!IHU_CHILDREN[@]}"; do [ "${IHU_CHILDREN[$i]}" = "$evolver" ] && IHU_CHILDREN[$i]=$!; done
+    ihu_log "supervisor: evolver (pid $evolver) ended ($(ihu_describe_status "$status")); restarted as pid $! from ${again[0]} ${again[1]}"
+    evolver=$! evolver_started=$SECONDS IHU_RESTARTS=$((IHU_RESTARTS + 1))
+  fi
+  supervised=0
+  ihu_supervise || supervised=$?
+  if [ $supervised -ne 0 ]; then
+    status=$supervised
+    break
+  fi
+  sleep 0.5 &
+  wait $! || true
+done
 ihu_stop_children
+sleep 0.3  # let tail print the last lines
+kill "$tail_pid" 2>/dev/null || true
+wait "$tail_pid" 2>/dev/null || true
 exit $status

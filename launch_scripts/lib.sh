@@ -1,10 +1,19 @@
 # Shared by the launchers (sourced, not run). Every child is started in the background with
 # its own log file, remembered by PID, and stopped by PID: TERM first, KILL after a grace
 # period, then stale Fast DDS shared-memory files are cleared.
+# Supervision: a child started with ihu_supervised is started again, with the same command
+# and appending to the same log, when it dies (ihu_supervise, called from the launcher's
+# loop). A child that exits cleanly (status 0: it was asked to stop) is not, nor one that
+# exits with status 2 (bad input): the input will not get better.
+# Nor is one in a crash loop (IHU_CRASH_LOOP deaths in a row, each within 10 s of its start).
 
 IHU_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 IHU_BIN=${IHU_BIN_DIR:-$IHU_ROOT/build/bin}
 IHU_CHILDREN=()
+IHU_CRASH_LOOP=${IHU_CRASH_LOOP:-5}
+# supervised children, by slot: command (quoted for eval), log, name, pid, start time, deaths
+IHU_SLOT_CMD=() IHU_SLOT_LOG=() IHU_SLOT_NAME=() IHU_SLOT_PID=() IHU_SLOT_START=() IHU_SLOT_QUICK=()
+IHU_RESTARTS=0
 
 ihu_log() { printf '%s %s\n' "$(date +%H:%M:%S)" "$*" >&2; }
 
@@ -26,20 +35,88 @@ ihu_spawn() {
   IHU_CHILDREN+=($!)
 }
 
-# ihu_start_society ROBOT SOCIETY WIRING DOMAIN RUN_DIR: the bridge, then one ihu_node per
-# device of the robot (the list comes from the robot folder, never from here).
+# ihu_supervised NAME LOGFILE CMD...: ihu_spawn, and started again by ihu_supervise if it dies.
+ihu_supervised() {
+  local name=$1 log=$2 slot=${#IHU_SLOT_CMD[@]}
+  shift 2
+  ihu_spawn "$log" "$@"
+  IHU_SLOT_CMD[$slot]=$(printf '%q ' "$@")
+  IHU_SLOT_LOG[$slot]=$log
+  IHU_SLOT_NAME[$slot]=$name
+  IHU_SLOT_PID[$slot]=${IHU_CHILDREN[-1]}
+  IHU_SLOT_START[$slot]=$SECONDS
+  IHU_SLOT_QUICK[$slot]=0
+}
+
+# describes a wait status: "status 1" or "killed by signal 9"
+ihu_describe_status() {
+  if [ "$1" -gt 128 ]; then echo "killed by signal $(($1 - 128))"; else echo "status $1"; fi
+}
+
+# ihu_supervise: restarts every supervised child that has died. Returns 2 if one ended with
+# bad input, 1 if one is in a crash loop (both: the caller stops everything), else 0.
+ihu_supervise() {
+  local slot pid status i
+  for slot in "${!IHU_SLOT_CMD[@]}"; do
+    pid=${IHU_SLOT_PID[$slot]}
+    kill -0 "$pid" 2>/dev/null && continue
+    status=0
+    wait "$pid" 2>/dev/null || status=$?
+    if [ "$status" -eq 0 ]; then
+      # a clean exit: someone stopped it on purpose (TERM); nothing to mend
+      ihu_log "supervisor: ${IHU_SLOT_NAME[$slot]} (pid $pid) stopped cleanly; not restarted"
+      unset "IHU_SLOT_CMD[$slot]"
+      continue
+    fi
+    if [ "$status" -eq 2 ]; then
+      ihu_log "supervisor: ${IHU_SLOT_NAME[$slot]} (pid $pid) refused its input (status 2, see ${IHU_SLOT_LOG[$slot]}); not restarted"
+      return 2
+    fi
+    if [ $((SECONDS - IHU_SLOT_START[$slot])) -lt 10 ]; then
+      IHU_SLOT_QUICK[$slot]=$((IHU_SLOT_QUICK[$slot] + 1))
+    else
+      IHU_SLOT_QUICK[$slot]=0
+    fi
+    if [ "${IHU_SLOT_QUICK[$slot]}" -ge "$IHU_CRASH_LOOP" ]; then
+      ihu_log "supervisor: ${IHU_SLOT_NAME[$slot]} died $IHU_CRASH_LOOP times in a row within 10 s of its start (last: $(ihu_describe_status "$status"), see ${IHU_SLOT_LOG[$slot]}); giving up"
+      return 1
+    fi
+    # No `fastdds shm clean` here: the restarted process may take the dead one's port
+    # number, and the living peers still have that port's segment mapped; removing it now
+    # would leave them writing into a segment nobody reads. It is cleaned at the end.
+    printf '\n=== %s supervisor: pid %s ended (%s); restarting ===\n' "$(date +%H:%M:%S)" "$pid" \
+      "$(ihu_describe_status "$status")" >>"${IHU_SLOT_LOG[$slot]}"
+    eval "${IHU_SLOT_CMD[$slot]}" '>>"${IHU_SLOT_LOG[$slot]}" 2>&1 &'
+    IHU_SLOT_PID[$slot]=$!
+    IHU_SLOT_START[$slot]=$SECONDS
+    for i in "${!IHU_CHILDREN[@]}"; do
+      [ "${IHU_CHILDREN[$i]}" = "$pid" ] && IHU_CHILDREN[$i]=$!
+    done
+    IHU_RESTARTS=$((IHU_RESTARTS + 1))
+    ihu_log "supervisor: ${IHU_SLOT_NAME[$slot]} (pid $pid) ended ($(ihu_describe_status "$status")); restarted as pid $!"
+  done
+  return 0
+}
+
+# ihu_start_society ROBOT SOCIETY WIRING DOMAIN RUN_DIR [POOL]: the bridge, then one ihu_node
+# per device of the robot (the list comes from the robot folder, never from here), all
+# supervised. Prints "society K: pids BRIDGE IHU..." on stderr.
 ihu_start_society() {
-  local robot=$1 society=$2 wiring=$3 domain=$4 run_dir=$5 devices device
+  local robot=$1 society=$2 wiring=$3 domain=$4 run_dir=$5 pool=${6:-default} devices device first
   if ! devices=$("$IHU_BIN/physics_node" --robot "$robot" --list-devices); then
     exit 2
   fi
-  ihu_spawn "$run_dir/bridge_s$society.log" "$IHU_BIN/physics_node" --robot "$robot" \
-    --society "$society" --wiring "$wiring" --domain "$domain"
+  first=${#IHU_CHILDREN[@]}
+  ihu_supervised "bridge of society $society" "$run_dir/bridge_s$society.log" \
+    "$IHU_BIN/physics_node" --robot "$robot" --society "$society" --wiring "$wiring" \
+    --domain "$domain" --pool "$pool"
   for device in $devices; do
-    ihu_spawn "$run_dir/ihu_s${society}_$device.log" "$IHU_BIN/ihu_node" --robot "$robot" \
-      --device "$device" --society "$society" --wiring "$wiring" --domain "$domain"
+    ihu_supervised "ihu_node $device of society $society" "$run_dir/ihu_s${society}_$device.log" \
+      "$IHU_BIN/ihu_node" --robot "$robot" --device "$device" --society "$society" \
+      --wiring "$wiring" --domain "$domain" --pool "$pool"
   done
-  ihu_log "society $society: $robot, $wiring wiring, bridge + $(echo "$devices" | wc -w) IHUs, logs in $run_dir"
+  ihu_log "society $society: $robot, $wiring wiring, pool $pool, bridge + $(echo "$devices" | wc -w) IHUs, logs in $run_dir"
+  ihu_log "society $society: pids ${IHU_CHILDREN[*]:$first}"
 }
 
 # Stops every child by PID; KILLs what TERM did not stop within 5 s.
@@ -61,8 +138,16 @@ ihu_stop_children() {
   done
   for pid in "${IHU_CHILDREN[@]}"; do wait "$pid" 2>/dev/null || true; done
   IHU_CHILDREN=()
-  # a KILLed participant leaves its shared-memory segments behind
-  if [ $killed -eq 1 ] && command -v fastdds >/dev/null; then
+  IHU_SLOT_CMD=() IHU_SLOT_LOG=() IHU_SLOT_NAME=() IHU_SLOT_PID=() IHU_SLOT_START=() IHU_SLOT_QUICK=()
+  # a KILLed participant leaves its shared-memory segments behind (here, or one that died
+  # during the run)
+  if { [ $killed -eq 1 ] || [ "$IHU_RESTARTS" -gt 0 ]; } && command -v fastdds >/dev/null; then
     fastdds shm clean >/dev/null 2>&1 || true
   fi
+}
+
+# ihu_check_pool NAME: pools name a partition; letters, digits, '_' and '-', 1-32 of them
+ihu_check_pool() {
+  [[ $1 =~ ^[A-Za-z0-9_-]{1,32}$ ]] ||
+    { echo "${0##*/}: --pool: letters, digits, '_' or '-', 1 to 32 of them (value '$1')" >&2; exit 2; }
 }

@@ -27,7 +27,13 @@ int main(int argc, char** argv) {
   cli.add_flag("--list-devices", list_devices, "print the robot's IHU device names and exit");
   cli.add_option("--wiring", wiring, "mesh or relay");
   cli.add_option("--domain", domain, "DDS domain id");
+  std::string pool = ihu::dds::default_pool();
+  cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
   cli.add_option("--host", host, "host label announced in the manifest (default: hostname)");
+  int abandon_ms = 5000;
+  cli.add_option("--abandon-after-ms", abandon_ms,
+                 "answer an episode lost when it makes no progress this long (an IHU died)")
+      ->check(CLI::Range(100, 3600000));
   CLI11_PARSE(cli, argc, argv);
   try {
     const ihu::Wiring w = ihu::parse_wiring(wiring, "--wiring");
@@ -42,8 +48,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     ihu::physics::PhysicsBridge bridge(std::move(robot));
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name});
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool")});
     ihu::BridgeDriver driver(society, w, host, bridge);
+    driver.set_abandon_after(std::chrono::milliseconds(abandon_ms));
     auto endpoint = fabric.open(driver.endpoint_spec(),
                                 [&driver](const ihu::Message& m) { driver.on_message(m); });
     driver.attach(endpoint.get());
@@ -51,10 +58,25 @@ int main(int argc, char** argv) {
     std::cout << "physics_node " << robot_name << ": society " << society << ", " << wiring
               << " wiring, " << bridge.devices().size() << " IHUs, domain " << domain << std::endl;
     bool announced = false;
-    // wake every 10 ms: a stalled tick (a lost best-effort sample) is re-sent from here
+    uint64_t lost = 0, replaced = 0;
+    // wake every 10 ms: a stalled tick (a lost best-effort sample) is re-sent from here, the
+    // heartbeat beats, a dead episode is abandoned
     while (!shutdown.wait_for(std::chrono::milliseconds(10))) {
-      fabric.spin_until([&] { driver.on_idle(std::chrono::steady_clock::now()); return true; },
-                        std::chrono::milliseconds(0));
+      fabric.spin_until(
+          [&] {
+            driver.on_idle(std::chrono::steady_clock::now());
+            if (driver.lost_episodes() != lost) {
+              lost = driver.lost_episodes();
+              std::cout << "physics_node: " << driver.last_loss() << std::endl;
+            }
+            if (driver.replaced_episodes() != replaced) {
+              replaced = driver.replaced_episodes();
+              std::cout << "physics_node: the episode in hand was replaced by a newer request ("
+                        << replaced << " so far)" << std::endl;
+            }
+            return true;
+          },
+          std::chrono::milliseconds(0));
       if (!announced && fabric.spin_until([&] { return driver.complete(); }, std::chrono::milliseconds(0))) {
         announced = true;
         std::cout << "physics_node: all " << bridge.devices().size() << " IHUs up" << std::endl;
@@ -62,7 +84,8 @@ int main(int argc, char** argv) {
     }
     fabric.spin_until([&] {
       std::cout << "physics_node: " << driver.episodes() << " episodes, " << driver.ignored_samples()
-                << " samples ignored, " << driver.resent_frames() << " stalled frames re-sent" << std::endl;
+                << " samples ignored, " << driver.resent_frames() << " stalled frames re-sent, " << driver.lost_episodes()
+                << " episodes lost, " << driver.replaced_episodes() << " replaced" << std::endl;
       return true;
     }, std::chrono::milliseconds(0));
     return 0;

@@ -13,6 +13,7 @@ EndpointSpec IhuUnit::endpoint_spec() const {
   EndpointSpec spec;
   spec.name = "ihu:" + device_name_;
   spec.society = society_;
+  spec.robot = robot_;
   spec.hears = {Topic::kManifest, Topic::kChromosome, Topic::kFrame};
   if (wiring_ == Wiring::kMesh) {
     spec.hears.push_back(Topic::kOutput);
@@ -52,13 +53,10 @@ bool IhuUnit::current(uint32_t society, uint64_t evaluation) {
 }
 
 void IhuUnit::on_manifest(const Manifest& m) {
-  if (m.society != society_) return;  // other societies' manifests are none of our business
+  // other societies' manifests are none of our business, nor those of another robot's society
+  // with our id (a pool may hold several robots)
+  if (m.society != society_ || m.robot != robot_) return;
   if (index_ >= 0) return;            // already configured (a re-announcement)
-  if (m.robot != robot_) {
-    fatal_error_ = "manifest of society " + std::to_string(society_) + " is for robot '" + m.robot +
-                   "', this IHU was started for '" + robot_ + "'";
-    return;
-  }
   if (m.wiring != wiring_) {
     fatal_error_ = std::string("bridge runs the ") + wiring_name(m.wiring) +
                    " wiring, this IHU was started for " + wiring_name(wiring_);

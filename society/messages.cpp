@@ -1,5 +1,8 @@
 #include "society/messages.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "society/input_error.hpp"
 
 namespace ihu {
@@ -10,6 +13,15 @@ Wiring parse_wiring(const std::string& text, const std::string& field) {
   if (text == "mesh") return Wiring::kMesh;
   if (text == "relay") return Wiring::kRelay;
   throw InputError(field + ": must be mesh or relay (value '" + text + "')");
+}
+
+std::string parse_pool(const std::string& text, const std::string& field) {
+  const bool ok = !text.empty() && text.size() <= 32 &&
+                  std::all_of(text.begin(), text.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+                  });
+  if (!ok) throw InputError(field + ": letters, digits, '_' or '-', 1 to 32 of them (value '" + text + "')");
+  return text;
 }
 
 double EpisodeResult::measurement(const std::string& name, double fallback) const {

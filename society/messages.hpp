@@ -19,8 +19,13 @@ enum class Wiring : int { kMesh = 0, kRelay = 1 };
 const char* wiring_name(Wiring w);
 // Throws InputError naming `field` for anything but "mesh" or "relay".
 Wiring parse_wiring(const std::string& text, const std::string& field);
+// A pool is the set of societies and the evolver of one experiment on a DDS domain: every
+// topic is partitioned by it, so pools never hear each other. Throws InputError naming
+// `field` unless `text` is 1-32 letters, digits, '_' or '-'.
+std::string parse_pool(const std::string& text, const std::string& field);
 
-// Bridge -> all, durable: the robot's devices, and whether every IHU is up.
+// Bridge -> all, durable: the robot's devices, and whether every IHU is up. Sent again every
+// heartbeat period, so the evolver knows the society is alive and what it is doing.
 struct Manifest {
   uint32_t society = 0;
   std::string robot;
@@ -28,6 +33,8 @@ struct Manifest {
   std::string host;
   bool complete = false;
   std::vector<DeviceInfo> devices;
+  uint64_t evaluation = 0;  // the episode in hand (waiting for its IHUs or running), 0: idle
+  uint64_t answered = 0;    // the last evaluation answered, 0: none
 };
 
 // Bridge -> IHUs at the start of tick t.
@@ -93,6 +100,9 @@ struct EpisodeResult {
   uint32_t ticks = 0;
   double fitness = 0;
   bool ok = true;
+  // not run (an IHU went silent, or a newer request replaced it): the evaluation is to be
+  // asked again, here or elsewhere; ok is false and error says why
+  bool lost = false;
   std::string error;
   uint64_t trajectory_digest = 0;
   uint64_t ignored_samples = 0;

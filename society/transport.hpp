@@ -22,6 +22,9 @@ struct EndpointSpec {
   uint32_t society = 0;        // partition of the tick-path topics
   std::vector<Topic> hears;
   std::vector<Topic> says;
+  // DDS: the tick-path partition is per robot too, so societies of two robots with the same
+  // id in one pool never meet (the in-process bus carries one robot and ignores it)
+  std::string robot;
 };
 
 class Endpoint {

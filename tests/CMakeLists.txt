@@ -14,6 +14,7 @@ ihu_add_test(society_equivalence_test SOURCES society_equivalence_test.cpp LIBS 
 ihu_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS ihu::society)
 ihu_add_test(protocol_test SOURCES protocol_test.cpp LIBS ihu::composer)
 ihu_add_test(launcher_test SOURCES launcher_test.cpp LIBS ihu::society TIMEOUT 400)
+ihu_add_test(farm_test SOURCES farm_test.cpp LIBS ihu::society TIMEOUT 400)
 ihu_add_test(experiment_test SOURCES experiment_test.cpp LIBS ihu::evolver)
 ihu_add_test(obstacle_avoidance_test SOURCES obstacle_avoidance_test.cpp LIBS ihu::tasks)
 ihu_add_test(dds_profiles_test SOURCES dds_profiles_test.cpp LIBS ihu::dds fastrtps)

@@ -24,7 +24,7 @@ std::string script(const std::string& name) {
 std::vector<pid_t> pids_in(const std::string& log) {
   std::smatch m;
   std::vector<pid_t> pids;
-  if (std::regex_search(log, m, std::regex("society.sh: pids ([0-9 ]+)"))) {
+  if (std::regex_search(log, m, std::regex("society [0-9]+: pids ([0-9 ]+)"))) {
     std::istringstream in(m[1].str());
     pid_t p;
     while (in >> p) pids.push_back(p);

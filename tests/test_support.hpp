@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -41,7 +42,12 @@ class ScratchDir {
             (stem + "_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
+  // IHU_KEEP_SCRATCH=1 keeps the directory (logs of a failed run) and says where it is
   ~ScratchDir() {
+    if (std::getenv("IHU_KEEP_SCRATCH") != nullptr) {
+      std::cerr << "kept " << path_.string() << std::endl;
+      return;
+    }
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
   }
