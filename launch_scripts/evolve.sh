@@ -9,10 +9,13 @@
 #   evolve.sh --resume RUN_DIR [--societies K] [--wiring mesh|relay] [--domain D] [-- ...]
 #             continues a run from its checkpoint (any number of societies: same result)
 # The pool (default: one of this launcher's own) keeps other experiments on the domain apart.
+#   evolve.sh --config FILE --remote-societies K --pool P --lan [--discovery-server IP:PORT]
+#             starts no society: evaluates on K societies of pool P started elsewhere with
+#             society.sh --lan (docs/hosts.md)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-config="" resume="" societies=1 wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" extra=() pool=""
+config="" resume="" societies=1 wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" extra=() pool="" remote=0 lan=0 servers=""
 while [ $# -gt 0 ]; do
   case $1 in
     --config) config=$2; shift 2 ;;
@@ -22,8 +25,11 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
     --pool) pool=$2; shift 2 ;;
+    --remote-societies) remote=1; societies=$2; shift 2 ;;
+    --lan) lan=1; shift ;;
+    --discovery-server) servers=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "evolve.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -42,8 +48,13 @@ else
 fi
 [[ $societies =~ ^[1-9][0-9]*$ ]] || { echo "evolve.sh: --societies: must be a positive integer (value '$societies')" >&2; exit 2; }
 case $wiring in mesh|relay) ;; *) echo "evolve.sh: --wiring: must be mesh or relay (value '$wiring')" >&2; exit 2 ;; esac
+if [ $remote -eq 1 ] && [ -z "$pool" ]; then
+  echo "evolve.sh: --remote-societies: needs the societies' --pool" >&2; exit 2
+fi
 [ -n "$pool" ] || pool=evolve$$
 ihu_check_pool "$pool"
+[ -z "$servers" ] || [ $lan -eq 1 ] || { echo "evolve.sh: --discovery-server: only with --lan (value '$servers')" >&2; exit 2; }
+[ $lan -eq 0 ] || ihu_use_lan "$servers"
 [ -n "$run_dir" ] || run_dir=$IHU_ROOT/runs/evolve_$(date +%Y%m%d_%H%M%S)
 mkdir -p "$run_dir"
 ihu_need_binaries
@@ -63,9 +74,13 @@ done
 
 tail_pid=""
 trap '[ -n "$tail_pid" ] && kill "$tail_pid" 2>/dev/null; ihu_stop_children; exit 130' INT TERM
-for ((k = 0; k < societies; k++)); do
-  ihu_start_society "$robot" "$k" "$wiring" "$domain" "$run_dir" "$pool"
-done
+if [ $remote -eq 0 ]; then
+  for ((k = 0; k < societies; k++)); do
+    ihu_start_society "$robot" "$k" "$wiring" "$domain" "$run_dir" "$pool"
+  done
+else
+  ihu_log "evaluating on $societies societies of pool $pool elsewhere"
+fi
 ihu_spawn "$run_dir/evolver.log" "$IHU_BIN/evolver_node" evolve "${start[@]}" \
   --societies "$societies" --domain "$domain" --pool "$pool" "${extra[@]}"
 evolver=${IHU_CHILDREN[-1]}

@@ -98,18 +98,21 @@ ihu_supervise() {
   return 0
 }
 
-# ihu_start_society ROBOT SOCIETY WIRING DOMAIN RUN_DIR [POOL]: the bridge, then one ihu_node
-# per device of the robot (the list comes from the robot folder, never from here), all
-# supervised. Prints "society K: pids BRIDGE IHU..." on stderr.
+# ihu_start_society ROBOT SOCIETY WIRING DOMAIN RUN_DIR [POOL [HOST]]: the bridge, then one
+# ihu_node per device of the robot (the list comes from the robot folder, never from here),
+# all supervised. HOST labels the society in its manifest (default: the hostname). Prints
+# "society K: pids BRIDGE IHU..." on stderr.
 ihu_start_society() {
-  local robot=$1 society=$2 wiring=$3 domain=$4 run_dir=$5 pool=${6:-default} devices device first
+  local robot=$1 society=$2 wiring=$3 domain=$4 run_dir=$5 pool=${6:-default} host=${7:-} devices device first
+  local host_args=()
+  [ -z "$host" ] || host_args=(--host "$host")
   if ! devices=$("$IHU_BIN/physics_node" --robot "$robot" --list-devices); then
     exit 2
   fi
   first=${#IHU_CHILDREN[@]}
   ihu_supervised "bridge of society $society" "$run_dir/bridge_s$society.log" \
     "$IHU_BIN/physics_node" --robot "$robot" --society "$society" --wiring "$wiring" \
-    --domain "$domain" --pool "$pool"
+    --domain "$domain" --pool "$pool" "${host_args[@]}"
   for device in $devices; do
     ihu_supervised "ihu_node $device of society $society" "$run_dir/ihu_s${society}_$device.log" \
       "$IHU_BIN/ihu_node" --robot "$robot" --device "$device" --society "$society" \
@@ -150,4 +153,17 @@ ihu_stop_children() {
 ihu_check_pool() {
   [[ $1 =~ ^[A-Za-z0-9_-]{1,32}$ ]] ||
     { echo "${0##*/}: --pool: letters, digits, '_' or '-', 1 to 32 of them (value '$1')" >&2; exit 2; }
+}
+
+# ihu_use_lan [DISCOVERY_SERVERS]: every child from here on talks UDP on every interface
+# (the ihu_participant_lan profile: societies and evolver on several hosts) and, given
+# "IP:PORT[;IP:PORT...]", finds its peers through those Fast DDS discovery servers instead of
+# multicast.
+ihu_use_lan() {
+  export IHU_DDS_PARTICIPANT=ihu_participant_lan
+  if [ -n "${1:-}" ]; then
+    [[ $1 =~ ^[0-9.]+:[0-9]+(\;[0-9.]+:[0-9]+)*$ ]] ||
+      { echo "${0##*/}: --discovery-server: IP:PORT[;IP:PORT...] (value '$1')" >&2; exit 2; }
+    export ROS_DISCOVERY_SERVER=$1
+  fi
 }

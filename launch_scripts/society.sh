@@ -3,13 +3,15 @@
 # supervises them: a process that dies is started again (the evolver re-sends the evaluation
 # it lost). Runs until Ctrl-C / TERM, then stops every child it started, by PID.
 #   society.sh --robot NAME --society K [--wiring mesh|relay] [--domain D] [--pool P]
-#              [--run-dir DIR]
+#              [--run-dir DIR] [--lan [--discovery-server IP:PORT]] [--host LABEL]
 # The society serves any evolver of its pool (default 'default'; evolver_node evolve --pool P)
-# on its DDS domain; set IHU_DDS_PARTICIPANT=ihu_participant_lan to serve one on another host.
+# on its DDS domain. --lan: over UDP on every interface, for an evolver on another host
+# (docs/hosts.md); --discovery-server: where multicast is absent. Society ids must be unique
+# per robot within a pool, across hosts.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-robot="" society="" wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" pool=${IHU_POOL:-default}
+robot="" society="" wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" pool=${IHU_POOL:-default} lan=0 servers="" host=""
 while [ $# -gt 0 ]; do
   case $1 in
     --robot) robot=$2; shift 2 ;;
@@ -18,7 +20,10 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
     --pool) pool=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    --lan) lan=1; shift ;;
+    --discovery-server) servers=$2; shift 2 ;;
+    --host) host=$2; shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "society.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -27,12 +32,14 @@ done
 case $wiring in mesh|relay) ;; *) echo "society.sh: --wiring: must be mesh or relay (value '$wiring')" >&2; exit 2 ;; esac
 [[ $society =~ ^[0-9]+$ ]] || { echo "society.sh: --society: must be a non-negative integer (value '$society')" >&2; exit 2; }
 ihu_check_pool "$pool"
+[ -z "$servers" ] || [ $lan -eq 1 ] || { echo "society.sh: --discovery-server: only with --lan (value '$servers')" >&2; exit 2; }
+[ $lan -eq 0 ] || ihu_use_lan "$servers"
 [ -n "$run_dir" ] || run_dir=$IHU_ROOT/runs/society_${robot}_s${society}_$(date +%Y%m%d_%H%M%S)
 mkdir -p "$run_dir"
 ihu_need_binaries
 
 trap 'ihu_stop_children; exit 0' INT TERM
-ihu_start_society "$robot" "$society" "$wiring" "$domain" "$run_dir" "$pool"
+ihu_start_society "$robot" "$society" "$wiring" "$domain" "$run_dir" "$pool" "$host"
 # stay up; start again whatever dies, unless it refused its input or keeps dying
 while :; do
   status=0

@@ -23,3 +23,9 @@ ihu_add_test(posture_test SOURCES posture_test.cpp LIBS ihu::tasks)
 ihu_add_test(workers_test SOURCES workers_test.cpp LIBS ihu::society)
 ihu_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS ihu::society TIMEOUT 300)
 ihu_add_test(pole_test SOURCES pole_test.cpp LIBS ihu_pole)
+
+# Distributed evolution across network-namespace "hosts" (root; ip netns, veth, a bridge).
+add_test(NAME HostsTest.TwoSocietyHostsAndAnEvolverHostOverMulticastAndADiscoveryServer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hosts_test.sh)
+set_tests_properties(HostsTest.TwoSocietyHostsAndAnEvolverHostOverMulticastAndADiscoveryServer PROPERTIES
+                     TIMEOUT 400 ENVIRONMENT "IHU_BIN_DIR=${PROJECT_BINARY_DIR}/bin;IHU_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
