@@ -24,8 +24,9 @@ ihu_add_test(workers_test SOURCES workers_test.cpp LIBS ihu::society)
 ihu_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS ihu::society TIMEOUT 300)
 ihu_add_test(pole_test SOURCES pole_test.cpp LIBS ihu_pole)
 
-# Distributed evolution across network-namespace "hosts" (root; ip netns, veth, a bridge).
-add_test(NAME HostsTest.TwoSocietyHostsAndAnEvolverHostOverMulticastAndADiscoveryServer
+# One evolution on 2 in-process workers, 1 and 2 local societies, and societies on network-
+# namespace "hosts" (multicast, then a discovery server): one champion (root; ip netns).
+add_test(NAME HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hosts_test.sh)
-set_tests_properties(HostsTest.TwoSocietyHostsAndAnEvolverHostOverMulticastAndADiscoveryServer PROPERTIES
+set_tests_properties(HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion PROPERTIES
                      TIMEOUT 400 ENVIRONMENT "IHU_BIN_DIR=${PROJECT_BINARY_DIR}/bin;IHU_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

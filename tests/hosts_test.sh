@@ -7,7 +7,8 @@
 #   discovery server:  no multicast at all (no route, interfaces with multicast off); a Fast
 #                      DDS discovery server on host 3 and --discovery-server on every node.
 # Each run's champion and per-generation CSV must equal the in-process run's, byte for byte,
-# and both societies must have run episodes. The namespaces have no route anywhere else, so
+# and both societies must have run episodes; so must those of the same evolution on 2
+# in-process workers and on 1 and 2 DDS societies of this host. The namespaces have no route anywhere else, so
 # nothing leaves them; they are removed by name when the test ends, also on failure.
 #   tests/hosts_test.sh            (root; IHU_BIN_DIR / IHU_SOURCE_DIR as ctest sets them)
 set -euo pipefail
@@ -126,6 +127,19 @@ run_variant() {
     [ $multicast -gt 0 ] || fail "$name: no multicast discovery packet reached host3"
   fi
 }
+
+# the same evolution on this host: two in-process workers, one DDS society, two DDS societies
+"$bin/evolver_node" evolve --inprocess --workers 2 --config "$config" --run-dir "$work/workers2" >"$work/workers2.log" 2>&1 ||
+  fail "two in-process workers: $(tail -n 3 "$work/workers2.log")"
+for k in 1 2; do
+  "$root/launch_scripts/evolve.sh" --config "$config" --societies $k --domain $((150 + $$ % 50)) \
+    --run-dir "$work/local$k" >"$work/local$k.log" 2>&1 || fail "$k local societies: $(tail -n 3 "$work/local$k.log")"
+done
+for run in workers2 local1 local2; do
+  cmp -s "$work/$run/champion.pbtxt" "$work/reference/champion.pbtxt" || fail "$run: champion differs from in-process"
+  cmp -s "$work/$run/generations.csv" "$work/reference/generations.csv" || fail "$run: generations.csv differs"
+done
+echo "hosts_test.sh: 2 in-process workers, 1 and 2 DDS societies on this host: the in-process champion"
 
 run_variant multicast ""
 # a LAN without multicast: no route for it, and the interfaces refuse it
