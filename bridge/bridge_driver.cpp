@@ -150,6 +150,10 @@ void BridgeDriver::try_begin() {
   output_count_ = 0;
   result_.trajectory.reserve(4 * static_cast<std::size_t>(start_->ticks));
   send_frame();
+  if (start_->dispatched_ns != 0) {
+    const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(progress_.time_since_epoch()).count();
+    result_.first_tick_latency_s = 1e-9 * static_cast<double>(now - static_cast<int64_t>(start_->dispatched_ns));
+  }
 }
 
 void BridgeDriver::send_frame() {

@@ -148,6 +148,7 @@ ihu_dds::EpisodeStart to_dds(const EpisodeStart& m) {
   d.x_m(m.x_m);
   d.y_m(m.y_m);
   d.yaw_rad(m.yaw_rad);
+  d.dispatched_ns(m.dispatched_ns);
   return d;
 }
 
@@ -165,6 +166,7 @@ EpisodeStart from_dds(const ihu_dds::EpisodeStart& d) {
   m.x_m = d.x_m();
   m.y_m = d.y_m();
   m.yaw_rad = d.yaw_rad();
+  m.dispatched_ns = d.dispatched_ns();
   return m;
 }
 
@@ -178,6 +180,7 @@ ihu_dds::EpisodeResult to_dds(const EpisodeResult& m) {
   d.error(bounded(m.error, 256));
   d.trajectory_digest(m.trajectory_digest);
   d.ignored_samples(m.ignored_samples);
+  d.first_tick_latency_s(m.first_tick_latency_s);
   for (const Measurement& x : m.measurements) {
     if (d.measurements().size() >= 64) break;
     ihu_dds::Measurement w;
@@ -200,6 +203,7 @@ EpisodeResult from_dds(const ihu_dds::EpisodeResult& d) {
   m.error = d.error().to_string();
   m.trajectory_digest = d.trajectory_digest();
   m.ignored_samples = d.ignored_samples();
+  m.first_tick_latency_s = d.first_tick_latency_s();
   for (const auto& w : d.measurements()) m.measurements.push_back(Measurement{w.name().to_string(), w.value()});
   m.trajectory = d.trajectory();
   return m;

@@ -1,5 +1,6 @@
 #include "evolver_node/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -122,6 +123,14 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
         << c.silent << " re-sent from silent societies, " << c.timeouts << " past their deadline, "
         << c.late_results << " late results dropped, " << c.returned << " societies back after a fault, "
         << c.foreign_societies << " societies of other robots ignored" << std::endl;
+    std::vector<double> latency = farm.first_tick_latencies();
+    if (!latency.empty()) {
+      std::sort(latency.begin(), latency.end());
+      out << "evolve: dispatch to first tick: median " << std::fixed << std::setprecision(2)
+          << 1e3 * latency[latency.size() / 2] << " ms, 90th percentile " << 1e3 * latency[latency.size() * 9 / 10]
+          << " ms, max " << 1e3 * latency.back() << " ms over " << latency.size() << " evaluations"
+          << std::defaultfloat << std::endl;
+    }
   }
   out << "evolve: done, " << summary.generations << " generations, " << summary.evaluations
       << " episodes in " << std::fixed << std::setprecision(1) << summary.wall_s << " s; best fitness "

@@ -146,6 +146,8 @@ void Farm::dispatch() {
     EpisodeStart start = request.episode;
     start.society = id;
     start.evaluation = evaluation;
+    start.dispatched_ns = static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
     s->endpoint->send(start);
     s->busy = evaluation;
     s->sent = Clock::now();
@@ -178,6 +180,7 @@ void Farm::on_result(const EpisodeResult& r) {
   }
   in_flight_.erase(it);
   s->second->busy = 0;
+  first_tick_latency_s_.push_back(r.first_tick_latency_s);
   if (!r.ok) {
     failure_ = "society " + std::to_string(r.society) + ": episode failed: " + r.error;
   }

@@ -75,6 +75,8 @@ class Farm {
   std::vector<EpisodeResult> run(const std::vector<EvaluationRequest>& requests);
 
   const FarmCounters& counters() const { return counters_; }
+  // per answered evaluation, from its dispatch to its first tick (wall time, one host)
+  const std::vector<double>& first_tick_latencies() const { return first_tick_latency_s_; }
 
  private:
   struct Society;
@@ -105,6 +107,7 @@ class Farm {
   std::set<std::pair<std::string, uint32_t>> foreign_;
   uint64_t next_evaluation_;
   FarmCounters counters_;
+  std::vector<double> first_tick_latency_s_;
 };
 
 }  // namespace ihu::evolver

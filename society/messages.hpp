@@ -86,6 +86,9 @@ struct EpisodeStart {
   double x_m = 0;
   double y_m = 0;
   double yaw_rad = 0;
+  // steady_clock of the evolver when it sent the request, in ns (the same clock as the
+  // bridge's only on one host: for the dispatch latency benchmark, never for a result)
+  uint64_t dispatched_ns = 0;
 };
 
 struct Measurement {
@@ -106,6 +109,9 @@ struct EpisodeResult {
   std::string error;
   uint64_t trajectory_digest = 0;
   uint64_t ignored_samples = 0;
+  // from dispatched_ns to the first frame, on the bridge's clock: wall time, kept out of the
+  // measurements so it never reaches a result file
+  double first_tick_latency_s = 0;
   std::vector<Measurement> measurements;
   std::vector<double> trajectory;  // x_m, y_m, z_m, yaw_rad of the base after every tick
 
