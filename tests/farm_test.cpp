@@ -1,5 +1,5 @@
 // The evaluation farm over real Fast DDS processes, started by the real launcher:
-// - faults: during one run an ihu_node, then a bridge, then the evolver are SIGKILLed; the run
+// - faults: during one run a random ihu_node, then a bridge, then the evolver are SIGKILLed; the run
 //   completes with the champion and per-generation CSV of the undisturbed run, and its log
 //   shows each fault detected, the evaluation re-sent and the process restarted;
 // - isolation: two experiments on one DDS domain (each with its own society 0) and a society
@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <random>
 #include <regex>
 
 #include "test_support.hpp"
@@ -83,8 +85,11 @@ TEST(FarmTest, KilledIhuBridgeAndEvolverLeaveTheChampionUnchanged) {
   // 1. an ihu_node of society 1 dies: its bridge answers the episode lost (the IHU fell
   //    silent mid-episode, or never took its chromosome), the evaluation goes out again, the
   //    launcher restarts the IHU
-  ASSERT_EQ(::kill(s1[2], SIGKILL), 0);
-  EXPECT_FALSE(wait_for(log, "supervisor: ihu_node [a-z_]+ of society 1 \\(pid " + std::to_string(s1[2]) +
+  // any of the four (the launcher prints the bridge's PID first, then the IHUs')
+  const pid_t victim = s1[1 + std::random_device{}() % 4];
+  std::cout << "SIGKILL to ihu_node pid " << victim << " of society 1" << std::endl;
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  EXPECT_FALSE(wait_for(log, "supervisor: ihu_node [a-z_]+ of society 1 \\(pid " + std::to_string(victim) +
                                  "\\) ended \\(killed by signal 9\\); restarted as pid",
                         20, text)
                    .empty())
