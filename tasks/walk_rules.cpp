@@ -1,0 +1,81 @@
+#include "tasks/walk_rules.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+namespace ihu::tasks {
+namespace {
+
+bool down(double contact) { return contact > 0.5; }
+
+std::string range_text(double lo, double hi) {
+  std::ostringstream s;
+  s << "(" << lo << ", " << hi << ")";
+  return s.str();
+}
+
+}  // namespace
+
+WalkRules::WalkRules(WalkRuleSpec spec, std::vector<std::string> names, unsigned enabled)
+    : spec_(std::move(spec)), names_(std::move(names)), enabled_(enabled & kAllWalkRules) {}
+
+bool WalkRules::is_front(int device) const {
+  return std::find(spec_.front_paws.begin(), spec_.front_paws.end(), device) != spec_.front_paws.end();
+}
+
+void WalkRules::fail(int rule, uint32_t tick, const std::string& reason) {
+  if (!broken_) broken_ = RuleBreak{rule, tick, "tick " + std::to_string(tick) + ": " + reason};
+}
+
+void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
+  const auto angle_rule = [&](int rule, const std::vector<int>& joints, double lo, double hi) {
+    if (!on(rule)) return;
+    for (int j : joints) {
+      const double a = r[static_cast<std::size_t>(j)];
+      if (!(a > lo && a < hi)) {
+        std::ostringstream s;
+        s << names_[static_cast<std::size_t>(j)] << " at " << std::fixed << std::setprecision(4) << a
+          << " rad, outside " << range_text(lo, hi);
+        fail(rule, tick, s.str());
+        return;
+      }
+    }
+  };
+  angle_rule(1, spec_.j1, spec_.j1_min, spec_.j1_max);
+  angle_rule(2, spec_.j3, spec_.j3_min, spec_.j3_max);
+
+  if (on(3) && tick >= spec_.settle_ticks) {
+    int n = 0;
+    for (int p : spec_.front_paws) n += down(r[static_cast<std::size_t>(p)]) ? 1 : 0;
+    for (int p : spec_.back_paws) n += down(r[static_cast<std::size_t>(p)]) ? 1 : 0;
+    if (n < spec_.min_paws_down) {
+      fail(3, tick, std::to_string(n) + " paws down, fewer than " + std::to_string(spec_.min_paws_down));
+    }
+  }
+
+  // lifts: down at the previous tick, up now; within one tick the front paws' lifts come
+  // first, so a back paw lifting in the same tick follows them
+  if (!last_.empty()) {
+    std::vector<int> paws = spec_.front_paws;
+    paws.insert(paws.end(), spec_.back_paws.begin(), spec_.back_paws.end());
+    for (int p : paws) {
+      const auto i = static_cast<std::size_t>(p);
+      if (!(down(last_[i]) && !down(r[i]))) continue;
+      lifts_.push_back(p);
+      if (is_front(p)) {
+        if (waiting_front_ >= 0 && on(4)) {
+          fail(4, tick,
+               names_[i] + " lifted after " + names_[static_cast<std::size_t>(waiting_front_)] +
+                   " with no back paw lifting in between");
+        }
+        waiting_front_ = p;
+      } else {
+        waiting_front_ = -1;
+      }
+    }
+  }
+  last_ = r;
+}
+
+}  // namespace ihu::tasks

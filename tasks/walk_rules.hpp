@@ -1,0 +1,71 @@
+#pragma once
+// The four gait rules of the seed paper's walking experiment, as an evaluator over an
+// episode's per-tick device readings. A broken rule zeroes the walk fitness (height x
+// distance). How each rule is read (docs/walk.md says why):
+//   1. J1: every tick, every J1 joint-angle reading must lie in the open range
+//      (-0.698, 0.261) rad;
+//   2. J3: every tick, every J3 reading in (0.349, 1.658) rad;
+//   3. paws: every tick from `settle_ticks` on, at least three paws down (a contact reading
+//      above 0.5);
+//   4. lifts: a lift is a paw's contact going from down to up between two ticks; after a
+//      front paw lifts, the next lift of any paw must be a back paw's (either one); lifts in
+//      the same tick count front paws first. A front lift still waiting for its back lift
+//      when the episode ends breaks nothing.
+// Rules are switched on one by one (incremental evolution): a rule that is off is not
+// checked. The first broken rule is kept, with its tick and a one-line reason.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ihu::tasks {
+
+struct WalkRuleSpec {
+  std::vector<int> j1;          // device indices of the J1 joint-angle sensors
+  std::vector<int> j3;          // of the J3 sensors
+  std::vector<int> front_paws;  // contact sensors
+  std::vector<int> back_paws;
+  double j1_min = -0.698, j1_max = 0.261;  // rad, open range
+  double j3_min = 0.349, j3_max = 1.658;
+  int min_paws_down = 3;
+  uint32_t settle_ticks = 10;   // rule 3 waits this long for the robot to land
+};
+
+// Bit i-1 of a mask switches rule i on.
+inline constexpr unsigned kAllWalkRules = 0xF;
+
+struct RuleBreak {
+  int rule = 0;          // 1..4
+  uint32_t tick = 0;
+  std::string reason;    // e.g. "tick 41: lf_j1_angle at 0.2705 rad, outside (-0.698, 0.261)"
+};
+
+class WalkRules {
+ public:
+  // `names`: device names, for the reasons.
+  WalkRules(WalkRuleSpec spec, std::vector<std::string> names, unsigned enabled);
+
+  // One tick's raw readings, in device order.
+  void observe(uint32_t tick, const std::vector<double>& readings);
+  // The first rule broken so far, if any.
+  const std::optional<RuleBreak>& broken() const { return broken_; }
+  unsigned enabled() const { return enabled_; }
+  // Lifts seen so far, in order, as device indices (the gait's lift sequence).
+  const std::vector<int>& lifts() const { return lifts_; }
+
+ private:
+  bool on(int rule) const { return (enabled_ >> (rule - 1)) & 1u; }
+  void fail(int rule, uint32_t tick, const std::string& reason);
+  bool is_front(int device) const;
+
+  WalkRuleSpec spec_;
+  std::vector<std::string> names_;
+  unsigned enabled_;
+  std::optional<RuleBreak> broken_;
+  std::vector<double> last_;         // previous tick's readings (empty before the first)
+  std::vector<int> lifts_;
+  int waiting_front_ = -1;           // a front paw that lifted, waiting for a back lift
+};
+
+}  // namespace ihu::tasks

@@ -1,0 +1,106 @@
+// The four gait rules of the walking experiment on hand-made traces: each rule breaks exactly
+// when it should, at the tick it should, and not when it is switched off.
+
+#include "tasks/walk_rules.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ihu::tasks {
+namespace {
+
+// A leg-less robot of the rules' devices: 0 lf_j1, 1 lf_j3, 2 lf_paw, 3 rf_paw, 4 lh_paw, 5 rh_paw.
+WalkRuleSpec spec() {
+  WalkRuleSpec s;
+  s.j1 = {0};
+  s.j3 = {1};
+  s.front_paws = {2, 3};
+  s.back_paws = {4, 5};
+  s.settle_ticks = 2;
+  return s;
+}
+const std::vector<std::string> kNames = {"lf_j1", "lf_j3", "lf_paw", "rf_paw", "lh_paw", "rh_paw"};
+
+// Sony's stand (J1 -5 degrees, J3 30 degrees) with the given paws down.
+std::vector<double> pose(int lf, int rf, int lh, int rh, double j1 = -0.087, double j3 = 0.524) {
+  return {j1, j3, double(lf), double(rf), double(lh), double(rh)};
+}
+
+std::optional<RuleBreak> run(const std::vector<std::vector<double>>& trace, unsigned rules = kAllWalkRules) {
+  WalkRules w(spec(), kNames, rules);
+  for (std::size_t t = 0; t < trace.size(); ++t) w.observe(static_cast<uint32_t>(t), trace[t]);
+  return w.broken();
+}
+
+TEST(WalkRulesTest, AStillStandKeepsEveryRule) {
+  EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1)}).has_value());
+}
+
+TEST(WalkRulesTest, RuleOneIsTheOpenJ1RangeEveryTick) {
+  // inside up to the edge, then on the edge: the range is open
+  const auto b = run({pose(1, 1, 1, 1, 0.26), pose(1, 1, 1, 1, -0.697), pose(1, 1, 1, 1, 0.261)});
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->rule, 1);
+  EXPECT_EQ(b->tick, 2u);
+  EXPECT_EQ(b->reason, "tick 2: lf_j1 at 0.2610 rad, outside (-0.698, 0.261)");
+  EXPECT_EQ(run({pose(1, 1, 1, 1, -0.7)})->rule, 1);
+  EXPECT_FALSE(run({pose(1, 1, 1, 1, -0.7)}, kAllWalkRules & ~1u).has_value());  // rule 1 off
+}
+
+TEST(WalkRulesTest, RuleTwoIsTheOpenJ3RangeEveryTick) {
+  const auto b = run({pose(1, 1, 1, 1, -0.087, 1.65), pose(1, 1, 1, 1, -0.087, 1.7)});
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->rule, 2);
+  EXPECT_EQ(b->tick, 1u);
+  EXPECT_EQ(run({pose(1, 1, 1, 1, -0.087, 0.349)})->rule, 2);
+  EXPECT_FALSE(run({pose(1, 1, 1, 1, -0.087, 0.349)}, 0b1101).has_value());  // rule 2 off
+  // a joint out of both ranges: the first rule checked is reported
+  EXPECT_EQ(run({pose(1, 1, 1, 1, 0.5, 2.0)})->rule, 1);
+}
+
+TEST(WalkRulesTest, RuleThreeWantsThreePawsDownAfterTheRobotHasLanded) {
+  // two paws down while landing (ticks 0-1) is allowed; three down at tick 2 keeps it
+  EXPECT_FALSE(run({pose(1, 0, 0, 1), pose(1, 1, 0, 1), pose(1, 1, 0, 1), pose(1, 1, 1, 1)}).has_value());
+  const auto b = run({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(0, 1, 0, 1)});
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->rule, 3);
+  EXPECT_EQ(b->tick, 3u);
+  EXPECT_EQ(b->reason, "tick 3: 2 paws down, fewer than 3");
+  EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(0, 1, 0, 1)}, 0b1011).has_value());
+}
+
+TEST(WalkRulesTest, RuleFourWantsABackPawToLiftAfterEachFrontPaw) {
+  // a crawl: LF lifts, RH lifts, RF lifts, LH lifts (one paw up at a time)
+  const std::vector<std::vector<double>> crawl = {
+      pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 0), pose(1, 1, 1, 1),
+      pose(1, 0, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 0, 1), pose(1, 1, 1, 1)};
+  WalkRules w(spec(), kNames, kAllWalkRules);
+  for (std::size_t t = 0; t < crawl.size(); ++t) w.observe(static_cast<uint32_t>(t), crawl[t]);
+  EXPECT_FALSE(w.broken().has_value());
+  EXPECT_EQ(w.lifts(), (std::vector<int>{2, 5, 3, 4}));
+  // LF, then RF with no back paw in between: broken when RF lifts
+  const auto b = run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 0, 1, 1)});
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->rule, 4);
+  EXPECT_EQ(b->tick, 3u);
+  EXPECT_EQ(b->reason, "tick 3: rf_paw lifted after lf_paw with no back paw lifting in between");
+  // the same front paw twice is no better
+  EXPECT_EQ(run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(0, 1, 1, 1)})->rule, 4);
+  // back paws may lift any number of times; a front lift left waiting at the end is kept
+  EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(1, 1, 0, 1), pose(1, 1, 1, 1), pose(1, 1, 0, 1), pose(1, 1, 1, 1),
+                    pose(0, 1, 1, 1)})
+                   .has_value());
+  // a back paw lifting in the same tick as a front paw follows it
+  EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(0, 1, 1, 0), pose(1, 1, 1, 1), pose(1, 0, 1, 1)}, 0b1000).has_value());
+  EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 0, 1, 1)}, 0b0111).has_value());
+}
+
+TEST(WalkRulesTest, TheFirstBrokenRuleIsKept) {
+  // rule 4 breaks at tick 3, rule 1 at tick 4: rule 4 is reported
+  const auto b = run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 0, 1, 1), pose(1, 1, 1, 1, 0.3)});
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->rule, 4);
+  EXPECT_EQ(b->tick, 3u);
+}
+
+}  // namespace
+}  // namespace ihu::tasks
