@@ -210,6 +210,10 @@ int main(int argc, char** argv) {
   cli.add_option("--stagnation", stagnation, "generations without gain before a burst: default 10 or 5");
   cli.add_option("--export-dir", export_dir, "write each solving champion as JSON here");
   cli.add_flag("--best-credit", best_credit, "a neuron's fitness is the best of its trials, not their mean");
+  bool queue_stagnation = false;
+  cli.add_flag("--queue-stagnation", queue_stagnation,
+               "ESP 2.9's stagnation test: this generation's best no better than the best-ever of "
+               "stagnation - 1 generations before");
   cli.add_option("--lesion-threshold", lesion_threshold, "size adaptation keeps a lesion at >= this x the best");
   cli.add_option("--relax", net_options.relax, "fully recurrent nets: activation passes per step (default 1)");
   cli.add_option("--bias-input", net_options.bias, "fully recurrent nets: the constant input (default 1)");
@@ -241,6 +245,7 @@ int main(int argc, char** argv) {
   params.stagnation = stagnation > 0 ? stagnation : (task.velocities ? 10 : 5);
   params.mutation_rate = 0.4;
   params.best_credit = best_credit;
+  params.queue_stagnation = queue_stagnation;
   params.lesion_threshold = lesion_threshold;
   if (!(init_weight_range > 0)) {
     std::cerr << "command line: --init-weight-range: must be positive (value '" << init_weight_range << "')"
@@ -272,7 +277,7 @@ int main(int argc, char** argv) {
 
   std::cout << "pole " << task.name << ": ESP " << (task.kind == ihu::NetworkKind::kRecurrent ? "recurrent" : "feed-forward")
             << ", " << params.hidden_units << " subpopulations of " << params.subpopulation_size << ", burst after "
-            << params.stagnation << ", mutation " << params.mutation_rate << (best_credit ? ", best-of-trials credit" : "")
+            << params.stagnation << ", mutation " << params.mutation_rate << (best_credit ? ", best-of-trials credit" : "") << (queue_stagnation ? ", ESP 2.9 queue stagnation" : "")
             << ", lesion threshold " << lesion_threshold << ", initial weights +-" << ihu::exact_text(init_weight_range)
             << (task.kind == ihu::NetworkKind::kRecurrent
                     ? ", " + std::to_string(net_options.relax) + " pass(es) per step, bias input " + ihu::exact_text(net_options.bias)

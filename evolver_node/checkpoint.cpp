@@ -103,6 +103,7 @@ void store_esp_state(const esp::EspState& s, schema::Checkpoint& c) {
   c.set_has_burst(s.has_burst);
   c.set_burst_best(s.burst_best);
   c.set_lesion_next(s.lesion_next);
+  c.mutable_performance_queue()->Assign(s.performance_queue.begin(), s.performance_queue.end());
 }
 
 esp::EspState load_esp_state(const schema::Checkpoint& c) {
@@ -127,6 +128,7 @@ esp::EspState load_esp_state(const schema::Checkpoint& c) {
   s.has_burst = c.has_burst();
   s.burst_best = c.burst_best();
   s.lesion_next = c.lesion_next();
+  s.performance_queue.assign(c.performance_queue().begin(), c.performance_queue().end());
   return s;
 }
 

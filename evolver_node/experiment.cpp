@@ -107,6 +107,7 @@ esp::EspParams esp_params(const schema::Experiment& e) {
   p.lesion_threshold = e.esp().lesion_threshold();
   p.max_hidden = e.esp().max_hidden_units();
   p.best_credit = e.esp().best_credit();
+  p.queue_stagnation = e.esp().queue_stagnation();
   return p;
 }
 

@@ -100,6 +100,39 @@ TEST(EspTest, StagnationTriggersABurstAroundTheBest) {
   }
 }
 
+// ESP 2.9's test: a generation whose best is no better than the best-ever of stagnation - 1
+// generations before stagnates; the queue then refills.
+TEST(EspTest, QueueStagnationComparesTheGenerationBestWithTheBestEverOfFourGenerationsBefore) {
+  EspParams p = small();
+  p.adapt_size = false;
+  p.queue_stagnation = true;
+  const auto bursts_for = [&](const std::vector<double>& per_generation) {
+    Esp esp(p, 1, 3, 5);
+    std::vector<int> at;
+    for (std::size_t g = 0; g < per_generation.size(); ++g) {
+      if (esp.tell(std::vector<double>(esp.trials().size(), per_generation[g])).burst) at.push_back(static_cast<int>(g));
+    }
+    return at;
+  };
+  // flat: the queue is full after 5 generations, and 1 <= 1
+  EXPECT_EQ(bursts_for({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}), (std::vector<int>{4, 9}));
+  // rising every generation: never
+  EXPECT_TRUE(bursts_for({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).empty());
+  // a new best at generation 5, then a generation below the best-ever of generation 2: a
+  // stagnation at 6 (no new best-ever for 5 generations would wait until 10)
+  EXPECT_EQ(bursts_for({1, 2, 3, 4, 5, 6, 2.5, 2.5}), (std::vector<int>{6}));
+  // and the queue travels with the state
+  Esp a(p, 1, 3, 5);
+  for (double f : {1.0, 2.0, 3.0}) a.tell(std::vector<double>(a.trials().size(), f));
+  EXPECT_EQ(a.state().performance_queue, (std::vector<double>{3, 2, 1}));
+  Esp b(p, 1, 3, 99);
+  b.restore(a.state());
+  for (double f : {1.0, 1.0}) {
+    EXPECT_EQ(a.tell(std::vector<double>(a.trials().size(), f)).burst, b.tell(std::vector<double>(b.trials().size(), f)).burst);
+  }
+  EXPECT_EQ(b.state().performance_queue, a.state().performance_queue);
+}
+
 // Fitness that never improves after the first generation; in a lesion generation, `lesioned`
 // for every trial.
 std::vector<double> flat_or(const Esp& esp, double lesioned) {

@@ -164,7 +164,17 @@ const GenerationStats& Esp::tell(std::span<const double> fitness) {
   }
   stats_.best_ever = best_fitness_;
 
-  if (generation_ - last_improvement_ >= params_.stagnation) {
+  bool stagnant = false;
+  if (params_.queue_stagnation) {
+    performance_queue_.insert(performance_queue_.begin(), best_fitness_);
+    const auto depth = static_cast<std::size_t>(params_.stagnation);
+    if (performance_queue_.size() > depth) performance_queue_.resize(depth);
+    stagnant = performance_queue_.size() >= depth && !(stats_.best > performance_queue_[depth - 1]);
+    if (stagnant) performance_queue_.clear();
+  } else {
+    stagnant = generation_ - last_improvement_ >= params_.stagnation;
+  }
+  if (stagnant) {
     last_improvement_ = generation_;
     if (params_.adapt_size && has_burst_ && !(best_fitness_ > burst_best_)) {
       // stagnant again with no gain since the last burst: test the best team's units next
@@ -317,6 +327,7 @@ EspState Esp::state() const {
   s.has_burst = has_burst_;
   s.burst_best = burst_best_;
   s.lesion_next = lesion_next_;
+  s.performance_queue = performance_queue_;
   return s;
 }
 
@@ -371,6 +382,7 @@ void Esp::restore(const EspState& s) {
   has_burst_ = s.has_burst;
   burst_best_ = s.burst_best;
   lesion_next_ = s.lesion_next;
+  performance_queue_ = s.performance_queue;
   rng_.set_state(s.rng_before_draw);
   draw_trials();
 }

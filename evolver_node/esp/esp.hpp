@@ -43,6 +43,11 @@ struct EspParams {
   // Neuron fitness: the mean of its trials (ESP 2.9), or the best of them (the later
   // neuroevolution framework's BEST_FITNESS credit).
   bool best_credit = false;
+  // When a run stagnates: no new best-ever for `stagnation` generations (the default), or
+  // ESP 2.9's performance queue: the best-ever is queued every generation, and a generation
+  // whose best is no better than the queue's entry of `stagnation` - 1 generations before
+  // stagnates (the queue is emptied after each stagnation, so it refills first).
+  bool queue_stagnation = false;
 };
 
 // The genes of one neuron: `head` fixed weights (inputs and bias), then, for recurrent
@@ -92,6 +97,7 @@ struct EspState {
   bool has_burst = false;
   double burst_best = 0;                           // best fitness when the last burst happened
   bool lesion_next = false;                        // the current trials are lesion trials
+  std::vector<double> performance_queue;           // queue_stagnation: newest first
 };
 
 class Esp {
@@ -170,6 +176,7 @@ class Esp {
   int last_improvement_ = 0;
   bool has_burst_ = false;
   double burst_best_ = 0;
+  std::vector<double> performance_queue_;           // newest first
   bool lesion_next_ = false;
   std::vector<char> fresh_;  // during a size change: subpopulations added just now
   GenerationStats stats_;
