@@ -173,7 +173,7 @@ void BridgeDriver::send_frame() {
 
 void BridgeDriver::on_idle(std::chrono::steady_clock::time_point now) {
   if (!endpoint_) return;
-  if (now - announced_ >= heartbeat_) announce();
+  if (now - announced_ >= kHeartbeat) announce();
   if (in_hand() && now - progress_ >= abandon_after_) {
     // name the IHUs the episode waits for
     std::string silent;
@@ -277,6 +277,10 @@ void BridgeDriver::abandon(const std::string& why) {
   result_.error = why;
   result_.ticks = tick_;
   result_.ignored_samples = ignored_;
+  answer();
+}
+
+void BridgeDriver::answer() {
   answered_ = result_.evaluation;
   endpoint_->send(result_);
 }
@@ -322,8 +326,7 @@ void BridgeDriver::finish(bool ok, const std::string& error) {
     result_.measurements.insert(result_.measurements.end(), outcome.measurements.begin(),
                                 outcome.measurements.end());
   }
-  answered_ = result_.evaluation;
-  endpoint_->send(result_);
+  answer();
 }
 
 }  // namespace ihu

@@ -14,7 +14,7 @@
 // got its chromosome) is abandoned and answered `lost`, naming the silent IHUs, so the evolver
 // asks again instead of waiting for its deadline. A new EpisodeStart replaces the episode in
 // hand (the evolver only sends one when it has given up on the old one, e.g. after its own
-// restart). Every `heartbeat` the manifest is announced again with the evaluation in hand: the
+// restart). Every second (kHeartbeat) the manifest is announced again with the evaluation in hand: the
 // evolver's sign that the society lives. Any IhuReady marks its IHU up, so a restarted bridge
 // finds its IHUs from their durable last samples.
 
@@ -44,7 +44,6 @@ class BridgeDriver {
   void on_idle(std::chrono::steady_clock::time_point now);
   void set_stall_timeout(std::chrono::milliseconds t) { stall_timeout_ = t; }
   void set_abandon_after(std::chrono::milliseconds t) { abandon_after_ = t; }
-  void set_heartbeat(std::chrono::milliseconds t) { heartbeat_ = t; }
   uint64_t resent_frames() const { return resent_frames_; }
   // episodes answered lost, and episodes replaced by a newer request; why the last was lost
   uint64_t lost_episodes() const { return lost_; }
@@ -65,6 +64,7 @@ class BridgeDriver {
   void send_frame();
   void finish(bool ok, const std::string& error);
   void abandon(const std::string& why);
+  void answer();  // sends result_ (done or lost) and remembers it as answered
 
   uint32_t society_;
   Wiring wiring_;
@@ -99,7 +99,7 @@ class BridgeDriver {
   std::chrono::milliseconds stall_timeout_{50};
   std::chrono::milliseconds stall_wait_{50};       // stall_timeout_, doubled per repeat
   std::chrono::milliseconds abandon_after_{5000};
-  std::chrono::milliseconds heartbeat_{1000};
+  static constexpr std::chrono::milliseconds kHeartbeat{1000};
   std::chrono::steady_clock::time_point announced_;
   uint64_t resent_frames_ = 0;
   uint64_t answered_ = 0;                 // the last evaluation answered

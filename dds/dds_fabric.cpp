@@ -91,7 +91,6 @@ struct DdsFabric::Impl {
   std::array<fdds::Topic*, kTopicCount> topics{};
   SerialExecutor executor;
   std::atomic<uint64_t> next_id{1};
-  std::atomic<uint64_t> failed_writes{0};
   std::mutex entities;  // creation / deletion of DDS entities
 
   fdds::Topic* topic(Topic t) {
