@@ -8,18 +8,29 @@
 //   crawl_bench --scan      a grid over cycle, stride, the legs' J1 offsets, knee bend, sway
 //                           and surge; prints every
 //                           variant and the fastest that kept every rule for the episode
+//   crawl_bench --cartesian [--stride-m 0.04] [--lift-m 0.02] [--shift-x-m 0.01]
+//               [--shift-y-m 0.01] [--height-m 0.131] [--front-x-m 0.026] [--rear-x-m -0.019]
+//                           paw paths in the trunk frame through the legs' kinematics
+//                           (Cartesian below); with --scan a grid over those
 // The legs swing one at a time in the lateral sequence LF, RH, RF, LH, each for `swing` of the
 // cycle (three paws stay down); in swing J1 goes from its stance end to its swing end while the
 // knee (J3) bends by `lift` in a half sine; in stance J1 returns at an even pace. A front leg's
 // J1 range is (back, front), positive forward; a rear leg's is (forward, back), positive back.
 // The first --grow-cycles cycles (2) grow from Sony's stand into the full stride.
+#include <LinearMath/btMatrix3x3.h>
+#include <LinearMath/btTransform.h>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +58,69 @@ World stand_world(const ihu::RobotDescription& robot,
   return World(model, placement, kSettings);
 }
 
+// One leg's kinematics from the URDF: trunk -> J1 -> J2 -> J3 -> paw link origin.
+class Leg {
+ public:
+  Leg(const urdf::ModelInterface& urdf, const std::string& leg) {
+    const std::string joints[] = {leg + "_j1", leg + "_j2", leg + "_j3", leg + "_paw_fixed"};
+    for (int j = 0; j < 4; ++j) {
+      const auto joint = urdf.getJoint(joints[j]);
+      if (!joint) throw std::runtime_error("crawl_bench: the URDF has no joint " + joints[j]);
+      const auto& o = joint->parent_to_joint_origin_transform;
+      double x, y, z, w;
+      o.rotation.getQuaternion(x, y, z, w);
+      origin_[j] = btTransform(btQuaternion(x, y, z, w),
+                               btVector3(o.position.x, o.position.y, o.position.z));
+      if (j < 3) axis_[j] = btVector3(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
+    }
+  }
+  // J1's pivot in the trunk frame
+  btVector3 shoulder() const { return origin_[0].getOrigin(); }
+  // the paw's position in the trunk frame at joint angles q (J1, J2, J3)
+  btVector3 paw(const btVector3& q) const {
+    btTransform t = btTransform::getIdentity();
+    for (int j = 0; j < 3; ++j) t = t * origin_[j] * btTransform(btQuaternion(axis_[j], q[j]));
+    return (t * origin_[3]).getOrigin();
+  }
+  // joint angles that put the paw at `goal` (trunk frame): Newton's method from `q`
+  btVector3 solve(const btVector3& goal, btVector3 q) const {
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      const btVector3 here = paw(q), error = goal - here;
+      if (error.length() < 1e-7) break;
+      btMatrix3x3 jacobian;
+      for (int j = 0; j < 3; ++j) {
+        btVector3 dq(0, 0, 0);
+        dq[j] = 1e-6;
+        const btVector3 column = (paw(q + dq) - here) / 1e-6;
+        for (int r = 0; r < 3; ++r) jacobian[r][j] = column[r];
+      }
+      q += jacobian.inverse() * error;
+    }
+    return q;
+  }
+
+ private:
+  std::array<btTransform, 4> origin_;  // each joint's frame in its parent link's
+  std::array<btVector3, 3> axis_;
+};
+
+// The Cartesian crawl: every paw follows a path in the trunk frame about a place `height_m`
+// below its shoulder (J1's pivot) and `front_x_m` / `rear_x_m` ahead of it, as wide as in the
+// stand (moved there from the stand over the first --grow-cycles); in stance straight back by
+// `stride_m` at an even pace and a fixed height, in swing forward along a half sine `lift_m` high.
+// The trunk shifts over the three supporting paws by moving every paw the other way: back by
+// `shift_x_m` while a front leg swings and forward while a hind leg does, sideways by `shift_y_m`
+// away from the swinging side. The joint goals are those paths solved through the legs' kinematics.
+struct Cartesian {
+  double stride_m = 0.04;
+  double lift_m = 0.02;
+  double shift_x_m = 0.01, shift_y_m = 0.01;
+  // about the stand's: its paws are 131 mm (front) / 136 mm (hind) below the shoulders, 26 mm
+  // ahead of the front ones and 19 mm behind the hind ones (the URDF's kinematics)
+  double height_m = 0.131;
+  double front_x_m = 0.026, rear_x_m = -0.019;
+};
+
 struct Crawl {
   double cycle_s = 3;
   double swing = 0.2;
@@ -60,6 +134,10 @@ struct Crawl {
   double surge = 0;
   double grow_cycles = 2;  // cycles over which the stride grows from the stand (0: at once)
   double start_phase = 0;  // where in the cycle the gait clock starts
+  // --cartesian: paw paths in the trunk frame, solved for joint angles (Cartesian below); the
+  // J1 ranges, lift, sway and surge above are then unused
+  bool cartesian = false;
+  Cartesian paths;
 };
 
 using Point = std::array<double, 2>;
@@ -100,10 +178,44 @@ double support_margin(std::vector<Point> support, const Point& p) {
   return inside ? nearest : -nearest;
 }
 
+// The joint goals of one leg of the Cartesian crawl at its gait phase (0: lift-off; swing up
+// to c.swing), the cycle's (LF's) phase and the cycles run. The first --grow-cycles move from
+// the stand into the posture and start the trunk's shifts, paws down; then the paws lift and
+// the stride grows to full over one cycle.
+btVector3 cartesian_goals(const Crawl& c, const Leg& kinematics, double phase, double cycle_phase,
+                          double cycles) {
+  const Cartesian& p = c.paths;
+  const double settle = c.grow_cycles > 0 ? std::min(1.0, cycles / c.grow_cycles) : 1.0;
+  const double gait = c.grow_cycles > 0 ? std::clamp(cycles - c.grow_cycles, 0.0, 1.0) : 1.0;
+  const btVector3 stand(kStandJ1, kStandJ2, kStandJ3), stand_paw = kinematics.paw(stand);
+  const bool front = kinematics.shoulder().x() > 0;
+  const btVector3 place(kinematics.shoulder().x() + (front ? p.front_x_m : p.rear_x_m),
+                        stand_paw.y(), kinematics.shoulder().z() - p.height_m);
+  btVector3 goal = stand_paw + settle * (place - stand_paw);
+  // u: the paw's place along its stride, -1/2 at lift-off (back), +1/2 at touch-down (forward)
+  double u = 0, up = 0;
+  if (phase < c.swing) {
+    const double s = phase / c.swing;
+    u = -0.5 * std::cos(kPi * s);
+    up = std::sin(kPi * s);
+  } else {
+    u = 0.5 - (phase - c.swing) / (1 - c.swing);
+  }
+  // the trunk's shift over the support (module comment of Cartesian): back while LF (phase
+  // swing/2) and RF swing, forward while RH and LH do; right (-y) while LH and LF swing
+  const double centre = c.swing / 2;
+  const double back = std::cos(4 * kPi * (cycle_phase - centre));
+  const double right = std::cos(2 * kPi * (cycle_phase - 0.875 - centre));
+  const btVector3 shift(-p.shift_x_m * back, -p.shift_y_m * right, 0);
+  goal += btVector3(gait * p.stride_m * u, 0, gait > 0 ? p.lift_m * up : 0) - settle * shift;
+  return kinematics.solve(goal, stand);
+}
+
 struct Outcome {
   double forward_m = 0, seconds = 0, mean_height_m = 0;
   std::optional<ihu::tasks::RuleBreak> broken;
   std::size_t lifts = 0;
+  std::size_t steps = 0;  // servo steps commanded (0.05 rad each)
 };
 
 Outcome run(const ihu::RobotDescription& robot,
@@ -127,6 +239,13 @@ Outcome run(const ihu::RobotDescription& robot,
   }
   const std::vector<std::pair<std::string, double>> legs = {
       {"lf", 0.0}, {"rh", 0.25}, {"rf", 0.5}, {"lh", 0.75}};
+  std::vector<Leg> kinematics;
+  if (c.cartesian) {
+    const auto urdf = urdf::parseURDF(robot.urdf_xml);
+    for (const auto& [leg, offset] : legs) {
+      kinematics.emplace_back(*urdf, leg);
+    }
+  }
   std::vector<int> commands(devices.size(), 0);
   std::vector<double> raw;
   std::vector<std::array<double, 3>> centres;
@@ -139,9 +258,22 @@ Outcome run(const ihu::RobotDescription& robot,
         c.grow_cycles > 0
             ? std::min(1.0, t * settings.control_period_s / (c.grow_cycles * c.cycle_s))
             : 1.0;
-    for (const auto& [leg, offset] : legs) {
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+      const auto& [leg, offset] = legs[l];
       const double phase = std::fmod(time / c.cycle_s + 1.0 - offset, 1.0);
       const bool front = leg[1] == 'f';
+      if (c.cartesian) {
+        const btVector3 q =
+            cartesian_goals(c, kinematics[l], phase, std::fmod(time / c.cycle_s, 1.0),
+                            t * settings.control_period_s / c.cycle_s);
+        for (int j = 0; j < 3; ++j) {
+          const auto i =
+              static_cast<std::size_t>(robot.device_index(leg + "_j" + std::to_string(j + 1)));
+          commands[i] = q[j] > target[i] + 0.025 ? 1 : q[j] < target[i] - 0.025 ? -1 : 0;
+          target[i] += 0.05 * commands[i];
+        }
+        continue;
+      }
       // u: 0 at the end of stance (foot back), 1 at the end of swing (foot forward)
       const double u = phase < c.swing ? phase / c.swing : 1 - (phase - c.swing) / (1 - c.swing);
       double j1 = front ? c.front_back + (c.front_front - c.front_back) * u
@@ -165,6 +297,7 @@ Outcome run(const ihu::RobotDescription& robot,
         target[i] += 0.05 * commands[i];
       }
     }
+    for (int command : commands) out.steps += static_cast<std::size_t>(std::abs(command));
     world.command(commands);
     world.step();
     world.read_devices(raw);
@@ -252,13 +385,25 @@ void probe(const ihu::RobotDescription& robot,
 }
 
 void print(const Crawl& c, const Outcome& o) {
+  if (c.cartesian) {
+    const Cartesian& p = c.paths;
+    std::printf(
+        "cartesian cycle %.2f s swing %.2f stride %.0f mm lift %.0f mm shift %.0f,%.0f mm "
+        "height %.0f mm paws %+.0f,%+.0f mm: %.3f m in %.2f s = %.1f mm/s, height %.1f mm, %zu "
+        "lifts, %zu servo steps; %s\n",
+        c.cycle_s, c.swing, 1e3 * p.stride_m, 1e3 * p.lift_m, 1e3 * p.shift_x_m, 1e3 * p.shift_y_m,
+        1e3 * p.height_m, 1e3 * p.front_x_m, 1e3 * p.rear_x_m, o.forward_m, o.seconds,
+        1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m, o.lifts, o.steps,
+        o.broken ? o.broken->reason.c_str() : "every rule kept");
+    return;
+  }
   std::printf(
       "cycle %.2f s swing %.2f front J1 %.2f..%.2f rear J1 %.2f..%.2f lift %.2f sway %.2f surge "
       "%.2f: %.3f m "
-      "in %.2f s = %.1f mm/s, height %.1f mm, %zu lifts; %s\n",
+      "in %.2f s = %.1f mm/s, height %.1f mm, %zu lifts, %zu servo steps; %s\n",
       c.cycle_s, c.swing, c.front_back, c.front_front, c.rear_front, c.rear_back, c.lift, c.sway,
       c.surge, o.forward_m, o.seconds, 1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m,
-      o.lifts, o.broken ? o.broken->reason.c_str() : "every rule kept");
+      o.lifts, o.steps, o.broken ? o.broken->reason.c_str() : "every rule kept");
 }
 
 bool parse_pair(const std::string& text, double& a, double& b) {
@@ -291,6 +436,21 @@ int main(int argc, char** argv) {
                  "J1 amplitude shifting the trunk back during front swings (rad)");
   cli.add_option("--start-phase", c.start_phase,
                  "where in the cycle the gait starts (0..1; LF swings at 0)");
+  cli.add_flag("--cartesian", c.cartesian,
+               "paw paths in the trunk frame solved through the legs' kinematics (the options "
+               "below) instead of joint ramps");
+  cli.add_option("--stride-m", c.paths.stride_m, "--cartesian: stride, paw travel (m)");
+  cli.add_option("--lift-m", c.paths.lift_m, "--cartesian: paw lift in swing (m)");
+  cli.add_option("--shift-x-m", c.paths.shift_x_m,
+                 "--cartesian: trunk back while a front leg swings, forward for a hind (m)");
+  cli.add_option("--shift-y-m", c.paths.shift_y_m,
+                 "--cartesian: trunk away from the swinging side (m)");
+  cli.add_option("--height-m", c.paths.height_m,
+                 "--cartesian: the paws' paths this far below the shoulders (m)");
+  cli.add_option("--front-x-m", c.paths.front_x_m,
+                 "--cartesian: the front paws' paths centred this far ahead of the shoulders (m)");
+  cli.add_option("--rear-x-m", c.paths.rear_x_m,
+                 "--cartesian: the hind paws' paths centred this far ahead of the hips (m)");
   cli.add_option("--seconds", seconds, "episode length (s)");
   cli.add_flag("--scan", scan, "grid over cycle, stride, J1 offsets, knee bend, sway and surge");
   cli.add_option("--robot", robot_name,
@@ -343,28 +503,62 @@ int main(int argc, char** argv) {
   }
   std::optional<std::pair<Crawl, Outcome>> best;
   int kept = 0, tried = 0;
-  for (double cycle : {1.6, 2.4, 3.2, 4.8}) {
-    for (double stride : {0.3, 0.5, 0.7}) {
-      for (double front_mid : {-0.2, -0.05, 0.05}) {
-        for (double rear_mid : {-0.45, -0.3, -0.15, 0.0}) {
-          for (double lift : {0.2, 0.4}) {
-            for (double sway : {0.0, 0.1, 0.2}) {
-              for (double surge : {0.0, 0.1}) {
-                Crawl v = c;
-                v.sway = sway;
-                v.surge = surge;
-                v.cycle_s = cycle;
-                v.front_back = front_mid - stride / 2;
-                v.front_front = front_mid + stride / 2;
-                v.rear_front = rear_mid - stride / 2;
-                v.rear_back = rear_mid + stride / 2;
-                v.lift = lift;
-                const Outcome o = run(robot, model, v, seconds);
-                ++tried;
-                print(v, o);
-                if (!o.broken) {
-                  ++kept;
-                  if (!best || o.forward_m > best->second.forward_m) best = {v, o};
+  auto judge = [&](const Crawl& v) {
+    const Outcome o = run(robot, model, v, seconds);
+    ++tried;
+    print(v, o);
+    if (!o.broken) {
+      ++kept;
+      if (!best || o.forward_m > best->second.forward_m) best = {v, o};
+    }
+  };
+  if (c.cartesian) {
+    for (double height : {0.115, 0.12, 0.125}) {
+      for (double front_x : {0.02, 0.035}) {
+        for (double shift_x : {0.01, 0.02, 0.03}) {
+          for (double shift_y : {0.015, 0.025, 0.035}) {
+            for (double cycle : {1.6, 2.4, 3.2}) {
+              for (double swing : {0.15, 0.2}) {
+                for (double stride : {0.02, 0.04}) {
+                  for (double lift : {0.01, 0.02}) {
+                    Crawl v = c;
+                    v.paths.height_m = height;
+                    v.paths.front_x_m = front_x;
+                    v.paths.rear_x_m = front_x - 0.065;
+                    v.paths.shift_x_m = shift_x;
+                    v.paths.shift_y_m = shift_y;
+                    v.cycle_s = cycle;
+                    v.swing = swing;
+                    v.paths.stride_m = stride;
+                    v.paths.lift_m = lift;
+                    judge(v);
+                  }
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  if (!c.cartesian) {
+    for (double cycle : {1.6, 2.4, 3.2, 4.8}) {
+      for (double stride : {0.3, 0.5, 0.7}) {
+        for (double front_mid : {-0.2, -0.05, 0.05}) {
+          for (double rear_mid : {-0.45, -0.3, -0.15, 0.0}) {
+            for (double lift : {0.2, 0.4}) {
+              for (double sway : {0.0, 0.1, 0.2}) {
+                for (double surge : {0.0, 0.1}) {
+                  Crawl v = c;
+                  v.sway = sway;
+                  v.surge = surge;
+                  v.cycle_s = cycle;
+                  v.front_back = front_mid - stride / 2;
+                  v.front_front = front_mid + stride / 2;
+                  v.rear_front = rear_mid - stride / 2;
+                  v.rear_back = rear_mid + stride / 2;
+                  v.lift = lift;
+                  judge(v);
                 }
               }
             }
