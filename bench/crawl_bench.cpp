@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <optional>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -406,6 +407,55 @@ void print(const Crawl& c, const Outcome& o) {
       o.lifts, o.steps, o.broken ? o.broken->reason.c_str() : "every rule kept");
 }
 
+// A (1+1) hill climb over the joint-ramp crawl's parameters from `start`: each step moves every
+// parameter by a normal step of its own scale (times `scale`), and the variant replaces the
+// incumbent when it keeps every rule and travels further. Prints each improvement and the result.
+void hill_climb(const ihu::RobotDescription& robot,
+                const std::shared_ptr<const ihu::physics::RobotModel>& model, const Crawl& start,
+                double seconds, int steps, unsigned seed, double scale) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> normal(0.0, scale);
+  Crawl best = start;
+  Outcome best_outcome = run(robot, model, best, seconds);
+  std::printf("climb: seed %u, start: ", seed);
+  print(best, best_outcome);
+  int kept = 0;
+  std::array<int, 5> broke{};   // by rule
+  std::vector<double> broke_s;  // when
+  for (int step = 1; step <= steps; ++step) {
+    Crawl v = best;
+    v.cycle_s = std::max(0.64, v.cycle_s + 0.2 * normal(random));
+    v.swing = std::clamp(v.swing + 0.02 * normal(random), 0.08, 0.25);
+    v.front_back += 0.03 * normal(random);
+    v.front_front += 0.03 * normal(random);
+    v.rear_front += 0.03 * normal(random);
+    v.rear_back += 0.03 * normal(random);
+    v.lift = std::max(0.05, v.lift + 0.03 * normal(random));
+    v.sway = std::max(0.0, v.sway + 0.02 * normal(random));
+    v.surge = std::max(0.0, v.surge + 0.02 * normal(random));
+    if (v.front_back >= v.front_front || v.rear_front >= v.rear_back) continue;
+    const Outcome o = run(robot, model, v, seconds);
+    if (o.broken) {
+      ++broke[static_cast<std::size_t>(o.broken->rule)];
+      broke_s.push_back(o.seconds);
+      continue;
+    }
+    ++kept;
+    if (o.forward_m > best_outcome.forward_m) {
+      best = v;
+      best_outcome = o;
+      std::printf("climb: step %d: ", step);
+      print(best, best_outcome);
+    }
+  }
+  std::sort(broke_s.begin(), broke_s.end());
+  std::printf("climb: broken: rule 1 %d, rule 2 %d, rule 3 %d, rule 4 %d; median at %.2f s\n",
+              broke[1], broke[2], broke[3], broke[4],
+              broke_s.empty() ? 0.0 : broke_s[broke_s.size() / 2]);
+  std::printf("climb: %d of %d steps kept every rule; fastest: ", kept, steps);
+  print(best, best_outcome);
+}
+
 bool parse_pair(const std::string& text, double& a, double& b) {
   char tail = 0;
   return std::sscanf(text.c_str(), "%lf,%lf%c", &a, &b, &tail) == 2 && a < b;
@@ -420,6 +470,9 @@ int main(int argc, char** argv) {
   double seconds = 20;
   bool scan = false, trace = false;
   int probe_steps = 0;
+  int climb = 0;
+  unsigned climb_seed = 1;
+  double climb_scale = 1;
   double paw_stiffness = 0, paw_damping = 0;
   std::string robot_name = "aibo_ers7";
   cli.add_option("--cycle-s", c.cycle_s, "gait cycle (s)");
@@ -453,6 +506,12 @@ int main(int argc, char** argv) {
                  "--cartesian: the hind paws' paths centred this far ahead of the hips (m)");
   cli.add_option("--seconds", seconds, "episode length (s)");
   cli.add_flag("--scan", scan, "grid over cycle, stride, J1 offsets, knee bend, sway and surge");
+  cli.add_option("--climb", climb,
+                 "from the given joint-ramp crawl, N random steps of a hill climb that keeps "
+                 "a variant only if it keeps every rule and goes further");
+  cli.add_option("--climb-seed", climb_seed, "the hill climb's random seed");
+  cli.add_option("--climb-scale", climb_scale,
+                 "the hill climb's step sizes times this (1: 0.2 s of cycle, 0.03 rad of J1)");
   cli.add_option("--robot", robot_name,
                  "an Aibo ERS-7 robot folder (aibo_ers7_soft_paws: compliant paws)");
   cli.add_option("--paw-stiffness", paw_stiffness,
@@ -495,6 +554,10 @@ int main(int argc, char** argv) {
   const auto model = ihu::physics::build_robot_model(robot);
   if (probe_steps > 0) {
     probe(robot, model, probe_steps);
+    return 0;
+  }
+  if (climb > 0) {
+    hill_climb(robot, model, c, seconds, climb, climb_seed, climb_scale);
     return 0;
   }
   if (!scan) {
