@@ -12,6 +12,8 @@
 //               [--shift-y-m 0.01] [--height-m 0.131] [--front-x-m 0.026] [--rear-x-m -0.019]
 //                           paw paths in the trunk frame through the legs' kinematics
 //                           (Cartesian below); with --scan a grid over those
+//   crawl_bench ... --climb N [--climb-seed 1] [--climb-scale 1]
+//                           a hill climb of N steps from the given joint-ramp crawl
 // The legs swing one at a time in the lateral sequence LF, RH, RF, LH, each for `swing` of the
 // cycle (three paws stay down); in swing J1 goes from its stance end to its swing end while the
 // knee (J3) bends by `lift` in a half sine; in stance J1 returns at an even pace. A front leg's
