@@ -141,6 +141,7 @@ struct Crawl {
   // J1 ranges, lift, sway and surge above are then unused
   bool cartesian = false;
   Cartesian paths;
+  int paw_debounce_ticks = 1;  // the rules' paw-switch debounce (tasks/walk_rules.hpp)
 };
 
 using Point = std::array<double, 2>;
@@ -229,8 +230,9 @@ Outcome run(const ihu::RobotDescription& robot,
   const auto& devices = robot.devices;
   std::vector<std::string> names;
   for (const auto& d : devices) names.push_back(d.name);
-  ihu::tasks::WalkRules rules(ihu::tasks::walk_rule_spec(devices), names,
-                              ihu::tasks::kAllWalkRules);
+  auto spec = ihu::tasks::walk_rule_spec(devices);
+  spec.paw_debounce_ticks = c.paw_debounce_ticks;
+  ihu::tasks::WalkRules rules(spec, names, ihu::tasks::kAllWalkRules);
   std::vector<double> target(devices.size(), 0.0);
   for (std::size_t i = 0; i < devices.size(); ++i) {
     for (const auto& j : robot.pose("stand").joint()) {
@@ -507,6 +509,9 @@ int main(int argc, char** argv) {
   cli.add_option("--rear-x-m", c.paths.rear_x_m,
                  "--cartesian: the hind paws' paths centred this far ahead of the hips (m)");
   cli.add_option("--seconds", seconds, "episode length (s)");
+  cli.add_option("--debounce", c.paw_debounce_ticks,
+                 "judge rules 3 and 4 on paw switches debounced over this many ticks (1: none)")
+      ->check(CLI::Range(1, 100));
   cli.add_flag("--scan", scan, "grid over cycle, stride, J1 offsets, knee bend, sway and surge");
   cli.add_option("--climb", climb,
                  "from the given joint-ramp crawl, N random steps of a hill climb that keeps "

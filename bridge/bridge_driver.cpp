@@ -136,7 +136,8 @@ void BridgeDriver::try_begin() {
   result_.evaluation = e;
   result_.trajectory_digest = kFnvOffset;
   try {
-    task_ = tasks::make_task(start_->task, bridge_.devices(), start_->rules);
+    task_ = tasks::make_task(start_->task, bridge_.devices(), start_->rules,
+                             start_->contact_debounce_ticks);
     bridge_.begin_episode(*start_);
   } catch (const std::exception& error) {
     finish(false, error.what());

@@ -152,6 +152,7 @@ ihu_dds::EpisodeStart to_dds(const EpisodeStart& m) {
   d.yaw_rad(m.yaw_rad);
   d.dispatched_ns(m.dispatched_ns);
   d.rules(m.rules);
+  d.contact_debounce_ticks(m.contact_debounce_ticks);
   d.record_devices(m.record_devices);
   return d;
 }
@@ -172,6 +173,7 @@ EpisodeStart from_dds(const ihu_dds::EpisodeStart& d) {
   m.yaw_rad = d.yaw_rad();
   m.dispatched_ns = d.dispatched_ns();
   m.rules = d.rules();
+  m.contact_debounce_ticks = d.contact_debounce_ticks();
   m.record_devices = d.record_devices();
   return m;
 }

@@ -209,8 +209,14 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       << ", " << esp.trials().size() << " trials x " << starts.size() << " episode(s) of "
       << episode_ticks(experiment) << " ticks per generation" << std::endl;
   if (tasks_have_rules(experiment)) {
-    out << "evolve: task " << experiment.task().name() << ", rules on: " << rules_text(rules_on(experiment, fired))
-        << " (" << experiment.task().rule_switch_size() - fired << " switch(es) to come)" << std::endl;
+    out << "evolve: task " << experiment.task().name()
+        << ", rules on: " << rules_text(rules_on(experiment, fired)) << " ("
+        << experiment.task().rule_switch_size() - fired << " switch(es) to come)";
+    if (experiment.task().contact_debounce_ticks() != 1) {
+      out << "; contact switches debounced over " << experiment.task().contact_debounce_ticks()
+          << " ticks";
+    }
+    out << std::endl;
   }
   // the best team's society, as a request
   const auto best_request = [&](const EpisodeStart& episode) {

@@ -87,6 +87,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
       throw InputError(file, field + ".at_fitness", "must be finite", str(sw.at_fitness()));
     }
   }
+  require_range(file, "task.contact_debounce_ticks", e.task().contact_debounce_ticks(), 1, 100);
+  if (e.task().contact_debounce_ticks() != 1 && rule_count == 0) {
+    throw InputError(file, "task.contact_debounce_ticks",
+                     "task " + e.task().name() + " judges no contacts",
+                     str(e.task().contact_debounce_ticks()));
+  }
   require_range(file, "task.random_starts", e.task().random_starts(), 0, 1000);
   require_range(file, "task.start_clearance_m", e.task().start_clearance_m(), 0.0, 100.0);
   if (e.task().random_starts() > 0 && robot.spec.world().box_size() == 0) {
@@ -196,6 +202,7 @@ EpisodeStart base_start(const schema::Experiment& e, const RobotDescription& rob
   base.substeps = e.substeps();
   base.pose = robot.default_pose_name();
   base.rules = rules_on(e, 0);
+  base.contact_debounce_ticks = static_cast<uint32_t>(e.task().contact_debounce_ticks());
   return base;
 }
 

@@ -91,6 +91,9 @@ struct EpisodeStart {
   uint64_t dispatched_ns = 0;
   // bit i-1 switches the task's rule i on (the walk task's gait rules; other tasks have none)
   uint32_t rules = 0;
+  // tasks that judge contacts (the walk): ticks a contact reading must hold a new state
+  // before it counts (1: none; TaskConfig.contact_debounce_ticks)
+  uint32_t contact_debounce_ticks = 1;
   // answer with every device's raw reading after every tick (gait analysis)
   bool record_devices = false;
 };

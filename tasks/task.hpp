@@ -35,6 +35,6 @@ int task_rule_count(const std::string& name);
 // throws std::invalid_argument with a one-line reason for an unknown task or a robot that
 // lacks what the task needs.
 std::unique_ptr<Task> make_task(const std::string& name, const std::vector<DeviceInfo>& devices,
-                                uint32_t rules = 0);
+                                uint32_t rules = 0, uint32_t contact_debounce_ticks = 1);
 
 }  // namespace ihu::tasks

@@ -38,10 +38,16 @@ std::vector<std::string> names_of(const std::vector<DeviceInfo>& devices) {
   return names;
 }
 
+WalkRuleSpec debounced(WalkRuleSpec spec, uint32_t contact_debounce_ticks) {
+  spec.paw_debounce_ticks = static_cast<int>(std::max<uint32_t>(1, contact_debounce_ticks));
+  return spec;
+}
+
 }  // namespace
 
-Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules)
-    : rules_(walk_rule_spec(devices), names_of(devices), rules) {}
+Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t contact_debounce_ticks)
+    : rules_(debounced(walk_rule_spec(devices), contact_debounce_ticks), names_of(devices), rules) {
+}
 
 void Walk::on_tick(const TickRecord& r) {
   if (ticks_ == 0) {

@@ -24,9 +24,10 @@ WalkRuleSpec walk_rule_spec(const std::vector<DeviceInfo>& devices);
 
 class Walk : public Task {
  public:
-  // `rules`: bit i-1 switches rule i on. Throws std::invalid_argument for a robot without
-  // the devices the rules read.
-  Walk(const std::vector<DeviceInfo>& devices, uint32_t rules);
+  // `rules`: bit i-1 switches rule i on; rules 3 and 4 read the paw switches debounced over
+  // `contact_debounce_ticks` (1: none). Throws std::invalid_argument for a robot without the
+  // devices the rules read.
+  Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t contact_debounce_ticks = 1);
   void on_tick(const TickRecord& record) override;
   bool done() const override { return rules_.broken().has_value(); }
   TaskOutcome finish() override;

@@ -45,37 +45,53 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   angle_rule(1, spec_.j1, spec_.j1_min, spec_.j1_max);
   angle_rule(2, spec_.j3, spec_.j3_min, spec_.j3_max);
 
+  // the paws' debounced states; a lift is a paw going from down to up
+  std::vector<int> paws = spec_.front_paws;
+  paws.insert(paws.end(), spec_.back_paws.begin(), spec_.back_paws.end());
+  const bool first = paw_down_.empty();
+  if (first) {
+    paw_down_.assign(r.size(), -1);
+    disagree_.assign(r.size(), 0);
+  }
+  std::vector<int> lifted;
+  for (int p : paws) {
+    const auto i = static_cast<std::size_t>(p);
+    const int reading = down(r[i]) ? 1 : 0;
+    if (first) {
+      paw_down_[i] = reading;
+      continue;
+    }
+    disagree_[i] = reading == paw_down_[i] ? 0 : disagree_[i] + 1;
+    if (disagree_[i] < std::max(1, spec_.paw_debounce_ticks)) continue;
+    disagree_[i] = 0;
+    paw_down_[i] = reading;
+    if (reading == 0) lifted.push_back(p);
+  }
+
   if (on(3) && tick >= spec_.settle_ticks) {
     int n = 0;
-    for (int p : spec_.front_paws) n += down(r[static_cast<std::size_t>(p)]) ? 1 : 0;
-    for (int p : spec_.back_paws) n += down(r[static_cast<std::size_t>(p)]) ? 1 : 0;
+    for (int p : paws) n += paw_down_[static_cast<std::size_t>(p)];
     if (n < spec_.min_paws_down) {
       fail(3, tick, std::to_string(n) + " paws down, fewer than " + std::to_string(spec_.min_paws_down));
     }
   }
 
-  // lifts: down at the previous tick, up now; within one tick the front paws' lifts come
-  // first, so a back paw lifting in the same tick follows them
-  if (!last_.empty()) {
-    std::vector<int> paws = spec_.front_paws;
-    paws.insert(paws.end(), spec_.back_paws.begin(), spec_.back_paws.end());
-    for (int p : paws) {
-      const auto i = static_cast<std::size_t>(p);
-      if (!(down(last_[i]) && !down(r[i]))) continue;
-      lifts_.push_back(p);
-      if (is_front(p)) {
-        if (waiting_front_ >= 0 && on(4)) {
-          fail(4, tick,
-               names_[i] + " lifted after " + names_[static_cast<std::size_t>(waiting_front_)] +
-                   " with no back paw lifting in between");
-        }
-        waiting_front_ = p;
-      } else {
-        waiting_front_ = -1;
-      }
+  // within one tick the front paws' lifts come first, so a back paw lifting in the same tick
+  // follows them
+  for (int p : lifted) {
+    lifts_.push_back(p);
+    if (!is_front(p)) {
+      waiting_front_ = -1;
+      continue;
     }
+    if (waiting_front_ >= 0 && on(4)) {
+      fail(4, tick,
+           names_[static_cast<std::size_t>(p)] + " lifted after " +
+               names_[static_cast<std::size_t>(waiting_front_)] +
+               " with no back paw lifting in between");
+    }
+    waiting_front_ = p;
   }
-  last_ = r;
 }
 
 }  // namespace ihu::tasks

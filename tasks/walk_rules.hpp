@@ -6,7 +6,7 @@
 //      (-0.698, 0.261) rad;
 //   2. J3: every tick, every J3 reading in (0.349, 1.658) rad;
 //   3. paws: every tick from `settle_ticks` on, at least three paws down (a contact reading
-//      above 0.5);
+//      above 0.5, debounced over `paw_debounce_ticks`: 1 by default, no debounce);
 //   4. lifts: a lift is a paw's contact going from down to up between two ticks; after a
 //      front paw lifts, the next lift of any paw must be a back paw's (either one); lifts in
 //      the same tick count front paws first. A front lift still waiting for its back lift
@@ -30,6 +30,9 @@ struct WalkRuleSpec {
   double j3_min = 0.349, j3_max = 1.658;
   int min_paws_down = 3;
   uint32_t settle_ticks = 10;   // rule 3 waits this long for the robot to land
+  // a paw switch's debounce: rules 3 and 4 see a paw change state (down <-> up) only once its
+  // reading has held the new state this many ticks in a row (1: at once)
+  int paw_debounce_ticks = 1;
 };
 
 // Bit i-1 of a mask switches rule i on.
@@ -64,7 +67,10 @@ class WalkRules {
   std::vector<std::string> names_;
   unsigned enabled_;
   std::optional<RuleBreak> broken_;
-  std::vector<double> last_;         // previous tick's readings (empty before the first)
+  // per device: the debounced paw state (-1 before the first tick) and the ticks its reading
+  // has disagreed with it in a row
+  std::vector<int> paw_down_;
+  std::vector<int> disagree_;
   std::vector<int> lifts_;
   int waiting_front_ = -1;           // a front paw that lifted, waiting for a back lift
 };

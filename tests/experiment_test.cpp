@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "evolver_node/checkpoint.hpp"
 #include "society/input_error.hpp"
@@ -25,6 +26,18 @@ TEST(ExperimentTest, DefaultsAreTheIssuesTableOne) {
   EXPECT_DOUBLE_EQ(e.esp().mutation_rate(), 0.4);
   EXPECT_EQ(e.esp().stagnation(), 20);
   EXPECT_EQ(e.esp().trials_per_neuron(), 10);
+}
+
+TEST(ExperimentTest, EveryShippedExperimentLoads) {
+  int loaded = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(testing::source_dir() / "experiments")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    EXPECT_NO_THROW(load_experiment(entry.path(), testing::source_dir() / "robots"))
+        << entry.path();
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 7);
 }
 
 TEST(ExperimentTest, TicksAndShapeFollowTheConfig) {
@@ -131,6 +144,19 @@ TEST(ExperimentTest, BadRuleSwitchesAreNamed) {
   l.experiment.mutable_task()->add_rule_switch()->set_rule(1);
   EXPECT_NE(message(l.experiment, l.robot).find("has no rules to switch"), std::string::npos)
       << message(l.experiment, l.robot);
+  // the contact debounce: 1..100 ticks, and only for a task that judges contacts
+  e = walk;
+  e.mutable_task()->set_contact_debounce_ticks(0);
+  EXPECT_NE(message(e, aibo).find("task.contact_debounce_ticks"), std::string::npos)
+      << message(e, aibo);
+  e.mutable_task()->set_contact_debounce_ticks(2);
+  EXPECT_EQ(message(e, aibo), "accepted");
+  EXPECT_EQ(episode_starts(e, aibo).at(0).contact_debounce_ticks, 2u);
+  EXPECT_EQ(episode_starts(walk, aibo).at(0).contact_debounce_ticks, 1u);
+  Loaded still;
+  still.experiment.mutable_task()->set_contact_debounce_ticks(2);
+  EXPECT_NE(message(still.experiment, still.robot).find("judges no contacts"), std::string::npos)
+      << message(still.experiment, still.robot);
   // the walk on a robot without gait roles
   Loaded two;
   schema::Experiment w = two.experiment;

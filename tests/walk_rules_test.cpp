@@ -101,6 +101,40 @@ TEST(WalkRulesTest, RuleFourWantsABackPawToLiftAfterEachFrontPaw) {
   EXPECT_FALSE(run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 0, 1, 1)}, 0b0111).has_value());
 }
 
+TEST(WalkRulesTest, ADebouncedPawSwitchChangesStateOnlyAfterHoldingItForItsTicks) {
+  WalkRuleSpec debounced = spec();
+  debounced.paw_debounce_ticks = 2;
+  const auto judge = [&](const std::vector<std::vector<double>>& trace) {
+    WalkRules w(debounced, kNames, kAllWalkRules);
+    for (std::size_t t = 0; t < trace.size(); ++t) w.observe(static_cast<uint32_t>(t), trace[t]);
+    return std::pair{w.broken(), w.lifts()};
+  };
+  // LF and RH up for one tick together (two paws down for a tick): no lift, nothing broken
+  const auto [blip, blip_lifts] = judge({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1),
+                                         pose(0, 1, 1, 0), pose(1, 1, 1, 1), pose(1, 1, 1, 1)});
+  EXPECT_FALSE(blip.has_value());
+  EXPECT_TRUE(blip_lifts.empty());
+  // held for two ticks: the lifts count at the second, where rule 3 breaks
+  const auto [held, held_lifts] = judge({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1),
+                                         pose(0, 1, 1, 0), pose(0, 1, 1, 0), pose(1, 1, 1, 1)});
+  ASSERT_TRUE(held.has_value());
+  EXPECT_EQ(held->rule, 3);
+  EXPECT_EQ(held->tick, 4u);
+  EXPECT_EQ(held_lifts, (std::vector<int>{2, 5}));
+  // a one-tick touch-down between two front lifts does not separate them; a two-tick one does
+  EXPECT_FALSE(judge({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1),
+                      pose(0, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1)})
+                   .first.has_value());
+  const auto [twice, twice_lifts] =
+      judge({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1),
+             pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(0, 1, 1, 1)});
+  ASSERT_TRUE(twice.has_value());
+  EXPECT_EQ(twice->rule, 4);
+  EXPECT_EQ(twice->tick, 6u);
+  // the undebounced rules see every tick
+  EXPECT_EQ(run({pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 1, 1, 1), pose(0, 1, 1, 0)})->rule, 3);
+}
+
 TEST(WalkRulesTest, TheFirstBrokenRuleIsKept) {
   // rule 4 breaks at tick 3, rule 1 at tick 4: rule 4 is reported
   const auto b = run({pose(1, 1, 1, 1), pose(0, 1, 1, 1), pose(1, 1, 1, 1), pose(1, 0, 1, 1), pose(1, 1, 1, 1, 0.3)});
@@ -186,6 +220,21 @@ TEST(WalkTaskTest, ABrokenRuleZeroesTheFitnessAndEndsTheEpisodeOnlyWhenTheRuleIs
       EXPECT_FALSE(walk->done());
       EXPECT_NEAR(out.fitness, 0.14 * 0.2, 1e-12);
     }
+  }
+}
+
+TEST(WalkTaskTest, TheTaskJudgesPawsThroughItsContactDebounce) {
+  // two paws up for one tick after the landing (10 ticks): rule 3 broken on the raw switches,
+  // not on switches debounced over two ticks
+  std::vector<std::vector<double>> trace(12, pose(1, 1, 1, 1));
+  trace.push_back(pose(0, 1, 1, 0));
+  trace.push_back(pose(1, 1, 1, 1));
+  for (uint32_t debounce : {1u, 2u}) {
+    auto walk = make_task(kWalk, devices(), kAllWalkRules, debounce);
+    for (uint32_t t = 0; t < trace.size(); ++t)
+      walk->on_tick(tick(t, 0.1 * t, 0.0, 0.14, 0.0, trace[t]));
+    EXPECT_EQ(walk->done(), debounce == 1) << debounce;
+    EXPECT_EQ(walk->finish().fitness > 0, debounce == 2) << debounce;
   }
 }
 

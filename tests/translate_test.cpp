@@ -1,0 +1,64 @@
+// The wire format: a message with every field set goes through its Fast DDS type and that
+// type's CDR serialisation (what a DataWriter sends) and comes back unchanged.
+
+#include "dds/translate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "societyPubSubTypes.h"
+
+namespace ihu::dds {
+namespace {
+
+// `wire` serialised as a DataWriter would, then read back as a DataReader would
+template <typename PubSubType, typename Wire>
+Wire through_cdr(Wire wire) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&wire)());
+  EXPECT_TRUE(type.serialize(&wire, &payload));
+  Wire back;
+  EXPECT_TRUE(type.deserialize(&payload, &back));
+  return back;
+}
+
+TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
+  EpisodeStart m;
+  m.society = 3;
+  m.evaluation = 123456789012ull;
+  m.seed = 42;
+  m.task = "walk";
+  m.ticks = 625;
+  m.control_period_s = 0.032;
+  m.substeps = 16;
+  m.pose = "stand";
+  m.place = true;
+  m.x_m = 0.25;
+  m.y_m = -0.5;
+  m.yaw_rad = 1.25;
+  m.dispatched_ns = 987654321ull;
+  m.rules = 0b1011;
+  m.contact_debounce_ticks = 2;
+  m.record_devices = true;
+  const EpisodeStart back = from_dds(through_cdr<ihu_dds::EpisodeStartPubSubType>(to_dds(m)));
+  EXPECT_EQ(back.society, m.society);
+  EXPECT_EQ(back.evaluation, m.evaluation);
+  EXPECT_EQ(back.seed, m.seed);
+  EXPECT_EQ(back.task, m.task);
+  EXPECT_EQ(back.ticks, m.ticks);
+  EXPECT_EQ(back.control_period_s, m.control_period_s);
+  EXPECT_EQ(back.substeps, m.substeps);
+  EXPECT_EQ(back.pose, m.pose);
+  EXPECT_EQ(back.place, m.place);
+  EXPECT_EQ(back.x_m, m.x_m);
+  EXPECT_EQ(back.y_m, m.y_m);
+  EXPECT_EQ(back.yaw_rad, m.yaw_rad);
+  EXPECT_EQ(back.dispatched_ns, m.dispatched_ns);
+  EXPECT_EQ(back.rules, m.rules);
+  EXPECT_EQ(back.contact_debounce_ticks, m.contact_debounce_ticks);
+  EXPECT_EQ(back.record_devices, m.record_devices);
+}
+
+}  // namespace
+}  // namespace ihu::dds
