@@ -610,8 +610,7 @@ int main(int argc, char** argv) {
         }
       }
     }
-  }
-  if (!c.cartesian) {
+  } else {
     for (double cycle : {1.6, 2.4, 3.2, 4.8}) {
       for (double stride : {0.3, 0.5, 0.7}) {
         for (double front_mid : {-0.2, -0.05, 0.05}) {
