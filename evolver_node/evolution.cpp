@@ -1,10 +1,11 @@
 #include "evolver_node/evolution.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -117,6 +118,50 @@ void keep_rows(const std::filesystem::path& file, int rows) {
   if (at != text.size()) write_file_atomically(file, text.substr(0, at));
 }
 
+// Keeps the header and the rows of generations up to `last` (the first field) of a CSV that
+// may have started mid-run (rules.csv, new in a run resumed by a build that writes it).
+void keep_generations(const std::filesystem::path& file, int last) {
+  std::istringstream in(read_file(file));
+  std::string line, kept;
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row > 0 && std::atoi(line.c_str()) > last) break;
+    kept += line + "\n";
+  }
+  write_file_atomically(file, kept);
+}
+
+// Tasks with rules: how a generation's episodes ended, one row of rules.csv. The median of
+// an empty set is written as -1.
+constexpr const char* kRulesHeader =
+    "generation,rules_on,episodes,kept,broke_1,broke_2,broke_3,broke_4,median_broken_tick,"
+    "median_ticks\n";
+std::string rules_row(int generation, uint32_t rules, const std::vector<EpisodeResult>& results) {
+  const auto measurement = [](const EpisodeResult& r, const std::string& name) {
+    for (const auto& m : r.measurements) {
+      if (m.name == name) return m.value;
+    }
+    return 0.0;
+  };
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return -1.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::array<int, 5> broke{};  // [0]: kept
+  std::vector<double> broken_ticks, ticks;
+  for (const EpisodeResult& r : results) {
+    const int rule = static_cast<int>(measurement(r, "broken_rule"));
+    ++broke[static_cast<std::size_t>(std::clamp(rule, 0, 4))];
+    if (rule > 0) broken_ticks.push_back(measurement(r, "broken_tick"));
+    ticks.push_back(r.ticks);
+  }
+  std::ostringstream row;
+  row << generation << "," << rules << "," << results.size();
+  for (int n : broke) row << "," << n;
+  row << "," << median(broken_ticks) << "," << median(ticks) << "\n";
+  return row.str();
+}
+
 // Mean of each measurement over a trial's episodes (same names in every episode of a task).
 std::vector<Measurement> mean_measurements(const std::vector<EpisodeResult>& results, std::size_t first,
                                            std::size_t count) {
@@ -168,6 +213,8 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   const auto csv_file = options.run_dir / "generations.csv";
   const auto best_file = options.run_dir / "best_trials.csv";
   const auto timing_file = options.run_dir / "timing.csv";
+  const auto rules_file = options.run_dir / "rules.csv";
+  const bool has_rules = tasks_have_rules(experiment);
   schema::Checkpoint checkpoint;
   std::ostream& out = *options.progress;
   int first_generation = 0;
@@ -191,6 +238,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     summary.best_generation = checkpoint.best_generation();
     summary.evaluations = checkpoint.evaluations();
     for (const auto& f : {csv_file, best_file, timing_file}) keep_rows(f, first_generation);
+    if (has_rules && std::filesystem::exists(rules_file))
+      keep_generations(rules_file, first_generation);
+    if (has_rules && !std::filesystem::exists(rules_file))
+      write_file_atomically(rules_file, kRulesHeader);
     if (checkpoint.has_champion()) write_text_proto(summary.champion_file, checkpoint.champion());
     out << "evolve: resumed " << options.run_dir.string() << " after generation " << first_generation
         << " from " << options.resume_from.string() << std::endl;
@@ -198,11 +249,14 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     write_file_atomically(csv_file, "generation,best,mean,best_ever,burst\n");
     write_file_atomically(timing_file, "generation,wall_s,evaluations,evaluations_per_s\n");
     std::filesystem::remove(best_file);  // its header needs the task's measurement names
+    if (has_rules) write_file_atomically(rules_file, kRulesHeader);
   }
   *checkpoint.mutable_experiment() = experiment;
   std::ofstream csv(csv_file, std::ios::app);
   std::ofstream timing(timing_file, std::ios::app);
   std::ofstream best_csv(best_file, std::ios::app);
+  std::ofstream rules_csv;
+  if (has_rules) rules_csv.open(rules_file, std::ios::app);
   out << "evolve: robot " << robot.name << ", seed " << experiment.seed() << ", "
       << shape.inputs << " networks x " << shape.hidden << " hidden = "
       << shape.inputs * shape.hidden << " subpopulations of " << esp.params().subpopulation_size
@@ -299,6 +353,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     best_csv.flush();
     timing << g + 1 << "," << wall_g << "," << results.size() << "," << episodes / wall_g << "\n";
     timing.flush();
+    if (has_rules) {
+      rules_csv << rules_row(g + 1, rules_on(experiment, fired), results);
+      rules_csv.flush();
+    }
     if (improved) {
       summary.best_generation = g + 1;
       *checkpoint.mutable_champion() = champion_now(g + 1);
@@ -344,12 +402,17 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     write_checkpoint(options.run_dir, checkpoint);
 
     // fitness to 4 significant digits: tasks differ by orders of magnitude (stand ~1e-5)
-    out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations() << std::setprecision(4)
-        << "  best " << stats.best << "  mean " << stats.mean << "  best-ever " << stats.best_ever
-        << std::fixed << std::setprecision(1) << "  evals/s " << episodes / wall_g << "  elapsed "
-        << elapsed << " s" << (stats.lesion ? "  (lesion generation, hidden units " : stats.burst ? "  (burst)" : "")
-        << (stats.lesion ? (stats.hidden_change >= 0 ? "+" : "") + std::to_string(stats.hidden_change) + ")" : "")
-        << std::defaultfloat << std::endl;
+    std::ostringstream note;
+    if (stats.lesion) {
+      note << "  (lesion generation, hidden units " << std::showpos << stats.hidden_change << ")";
+    } else if (stats.burst) {
+      note << "  (burst)";
+    }
+    out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations()
+        << std::setprecision(4) << "  best " << stats.best << "  mean " << stats.mean
+        << "  best-ever " << stats.best_ever << std::fixed << std::setprecision(1) << "  evals/s "
+        << episodes / wall_g << "  elapsed " << elapsed << " s" << note.str() << std::defaultfloat
+        << std::endl;
     if (!switch_line.empty()) out << switch_line << std::endl;
     summary.generations = g + 1;
     if (reached_target()) {

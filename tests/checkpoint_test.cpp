@@ -3,14 +3,15 @@
 // truncated or corrupt checkpoint is refused with one line, and the previous one still works.
 
 #include <gtest/gtest.h>
-
 #include <signal.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <array>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "experiment.pb.h"
@@ -181,6 +182,37 @@ TEST_F(CheckpointTest, RuleSwitchesAreLoggedRescoreTheChampionAndSurviveAResume)
   for (const char* f : kRunFiles) {
     EXPECT_EQ(testing::read_text(run / f), testing::read_text(*dir_ / "walk_reference" / f)) << f;
   }
+  // rules.csv: how every generation's episodes ended, under the rules on in it
+  const std::string rules = testing::read_text(*dir_ / "walk_reference" / "rules.csv");
+  EXPECT_EQ(testing::read_text(run / "rules.csv"), rules);
+  std::istringstream lines(rules);
+  std::string row;
+  std::getline(lines, row);
+  EXPECT_EQ(row,
+            "generation,rules_on,episodes,kept,broke_1,broke_2,broke_3,broke_4,median_broken_tick,"
+            "median_ticks");
+  const int expected_rules[] = {0, 0, 1, 3};  // rule 1 after generation 2, rule 2 after 3
+  for (int g = 1; g <= 4; ++g) {
+    ASSERT_TRUE(std::getline(lines, row)) << rules;
+    int generation = 0, on = 0, episodes = 0, kept = 0;
+    std::array<int, 4> broke{};
+    ASSERT_EQ(std::sscanf(row.c_str(), "%d,%d,%d,%d,%d,%d,%d,%d", &generation, &on, &episodes,
+                          &kept, &broke[0], &broke[1], &broke[2], &broke[3]),
+              8)
+        << row;
+    EXPECT_EQ(generation, g);
+    EXPECT_EQ(on, expected_rules[g - 1]) << row;
+    EXPECT_EQ(kept + broke[0] + broke[1] + broke[2] + broke[3], episodes) << row;
+    for (int r = 0; r < 4; ++r) {
+      if (!((on >> r) & 1)) {
+        EXPECT_EQ(broke[static_cast<std::size_t>(r)], 0) << "rule " << r + 1 << " off: " << row;
+      }
+    }
+    if (on == 0) {
+      EXPECT_EQ(kept, episodes) << row;
+    }
+  }
+  EXPECT_FALSE(std::getline(lines, row)) << rules;
 }
 
 TEST_F(CheckpointTest, DamagedCheckpointIsRefusedAndThePreviousOneStillWorks) {
