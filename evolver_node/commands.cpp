@@ -176,6 +176,7 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
       throw InputError("command line", "--duration-s", "must be positive", exact_text(*options.duration_s));
     }
     experiment.mutable_task()->set_episode_s(*options.duration_s);
+    require_episode_ticks(experiment, "command line", "--duration-s");
   }
   if (options.substeps) {
     if (*options.substeps < 1 || *options.substeps > 10000) {

@@ -44,13 +44,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
   require_range(file, "esp.cauchy_bound", esp.cauchy_bound(), 1e-12, 1e9);
   if (esp.has_burst_scale()) require_range(file, "esp.burst_scale", esp.burst_scale(), 1e-12, 1e6);
   require_range(file, "esp.burst_fraction", esp.burst_fraction(), 1e-9, 1.0);
+  require_range(file, "esp.max_hidden_units", esp.max_hidden_units(), esp.hidden_units(), 64);
+  require_range(file, "esp.lesion_threshold", esp.lesion_threshold(), 0.0, 1.0);
   require_range(file, "control_period_s", e.control_period_s(), 1e-4, 1.0);
   require_range(file, "substeps", e.substeps(), 1, 10000);
   require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);
-  if (episode_ticks(e) < 1) {
-    throw InputError(file, "task.episode_s", "shorter than one control period",
-                     str(e.task().episode_s()));
-  }
+  require_episode_ticks(e, file, "task.episode_s");
   if (e.wiring() != "mesh" && e.wiring() != "relay") {
     throw InputError(file, "wiring", "must be mesh or relay", e.wiring());
   }
@@ -105,6 +104,20 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     bool found = false;
     for (const auto& p : robot.spec.pose()) found = found || p.name() == s.pose();
     if (!found) throw InputError(file, field, "robot " + robot.name + " has no such pose", s.pose());
+    const std::string at = "task.start[" + std::to_string(i) + "].";
+    if (!std::isfinite(s.x_m())) throw InputError(file, at + "x_m", "must be finite", str(s.x_m()));
+    if (!std::isfinite(s.y_m())) throw InputError(file, at + "y_m", "must be finite", str(s.y_m()));
+    if (!std::isfinite(s.yaw_rad()))
+      throw InputError(file, at + "yaw_rad", "must be finite", str(s.yaw_rad()));
+  }
+  if (e.task().random_starts() > 0) {
+    try {
+      generation_starts(e, robot, 0);  // the first generation's starts exist
+    } catch (const InputError&) {
+      throw InputError(file, "task.start_clearance_m",
+                       "no free start found in the world of robot " + robot.name,
+                       str(e.task().start_clearance_m()));
+    }
   }
 }
 
@@ -190,6 +203,19 @@ uint32_t episode_ticks(const schema::Experiment& e) {
   return static_cast<uint32_t>(std::llround(e.task().episode_s() / e.control_period_s()));
 }
 
+void require_episode_ticks(const schema::Experiment& e, const std::string& file,
+                           const std::string& field) {
+  const double ticks = std::round(e.task().episode_s() / e.control_period_s());
+  if (!(ticks >= 1)) {
+    throw InputError(file, field, "shorter than one control period", str(e.task().episode_s()));
+  }
+  if (ticks > kMaxEpisodeTicks) {
+    throw InputError(file, field,
+                     "longer than " + std::to_string(kMaxEpisodeTicks) + " control periods",
+                     str(e.task().episode_s()));
+  }
+}
+
 namespace {
 
 // An episode of the experiment from the robot's default pose.
@@ -272,7 +298,11 @@ std::vector<EpisodeStart> generation_starts(const schema::Experiment& e, const R
       const double x = rng.uniform(lo_x, hi_x), y = rng.uniform(lo_y, hi_y);
       const double yaw = rng.uniform(-3.14159265358979323846, 3.14159265358979323846);
       bool clear = true;
-      for (const auto& b : boxes) clear = clear && distance_to_box(b, x, y) >= clearance;
+      // never inside a box, even with no clearance asked for
+      for (const auto& b : boxes) {
+        const double d = distance_to_box(b, x, y);
+        clear = clear && d > 0 && d >= clearance;
+      }
       if (!clear) continue;
       EpisodeStart s = base;
       s.place = true;

@@ -53,7 +53,13 @@ int main(int argc, char** argv) {
   auto* p = cli.add_subcommand("plot", "redraw RUN_DIR/fitness.svg and best_trials.svg from the run's CSVs");
   p->add_option("--run-dir", plot_dir, "run directory")->required();
   p->add_option("--robot", plot_robot, "robot name for the title");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& bad) {
+    // a bad command line is bad input (status 2, which the launchers do not restart); --help
+    // is no error
+    return cli.exit(bad) == 0 ? 0 : ihu::kExitBadInput;
+  }
   try {
     if (e->parsed()) return ihu::evolver::run_evolve(evolve, std::cout);
     if (p->parsed()) {

@@ -24,7 +24,13 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain id");
   std::string pool = ihu::dds::default_pool();
   cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& bad) {
+    // a bad command line is bad input (status 2, which the launchers do not restart); --help
+    // is no error
+    return cli.exit(bad) == 0 ? 0 : ihu::kExitBadInput;
+  }
   try {
     options.wiring = ihu::parse_wiring(wiring, "--wiring");
     // the device must exist in the robot folder, so a typo fails now and not silently

@@ -73,7 +73,13 @@ for ((i = 0; i < ${#extra[@]}; i++)); do
 done
 
 tail_pid=""
-trap '[ -n "$tail_pid" ] && kill "$tail_pid" 2>/dev/null; ihu_stop_children; exit 130' INT TERM
+stop_all() {
+  [ -z "$tail_pid" ] || kill "$tail_pid" 2>/dev/null || true
+  ihu_stop_children
+}
+trap 'stop_all; exit 130' INT TERM
+# whatever ends this script (a failed command under set -e too) stops every child by PID
+trap stop_all EXIT
 if [ $remote -eq 0 ]; then
   for ((k = 0; k < societies; k++)); do
     ihu_start_society "$robot" "$k" "$wiring" "$domain" "$run_dir" "$pool"

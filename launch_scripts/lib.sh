@@ -8,7 +8,7 @@
 # Nor is one in a crash loop (IHU_CRASH_LOOP deaths in a row, each within 10 s of its start).
 
 IHU_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-IHU_BIN=${IHU_BIN_DIR:-$IHU_ROOT/build/bin}
+IHU_BIN=${IHU_BIN_DIR:-${IHU_BUILD_DIR:-$IHU_ROOT/build}/bin}
 IHU_CHILDREN=()
 IHU_CRASH_LOOP=${IHU_CRASH_LOOP:-5}
 # supervised children, by slot: command (quoted for eval), log, name, pid, start time, deaths

@@ -28,7 +28,7 @@ echo "run.sh: $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo 
   --run-dir "$run_dir" -- --seed "$seed" --generations "$generations"
 
 echo "run.sh: the champion replayed for 20 s (twice the evaluation time), in-process:"
-result=$("$root/build/bin/evolver_node" evaluate --champion "$run_dir/champion.pbtxt" --inprocess \
+result=$("${IHU_BIN_DIR:-${IHU_BUILD_DIR:-$root/build}/bin}/evolver_node" evaluate --champion "$run_dir/champion.pbtxt" --inprocess \
   --duration-s 20 --trajectory-csv "$run_dir/replay_trajectory.csv")
 echo "$result" > "$run_dir/replay.json"
 echo "$result"

@@ -39,6 +39,8 @@ mkdir -p "$run_dir"
 ihu_need_binaries
 
 trap 'ihu_stop_children; exit 0' INT TERM
+# whatever ends this script (a failed command under set -e too) stops every child by PID
+trap ihu_stop_children EXIT
 ihu_start_society "$robot" "$society" "$wiring" "$domain" "$run_dir" "$pool" "$host"
 # stay up; start again whatever dies, unless it refused its input or keeps dying
 while :; do

@@ -34,7 +34,13 @@ int main(int argc, char** argv) {
   cli.add_option("--abandon-after-ms", abandon_ms,
                  "answer an episode lost when it makes no progress this long (an IHU died)")
       ->check(CLI::Range(100, 3600000));
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& bad) {
+    // a bad command line is bad input (status 2, which the launchers do not restart); --help
+    // is no error
+    return cli.exit(bad) == 0 ? 0 : ihu::kExitBadInput;
+  }
   try {
     const ihu::Wiring w = ihu::parse_wiring(wiring, "--wiring");
     if (host.empty()) {

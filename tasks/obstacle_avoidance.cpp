@@ -20,7 +20,14 @@ ObstacleAvoidance::ObstacleAvoidance(const std::vector<DeviceInfo>& devices) : d
   left_ = wheels[0];
   right_ = wheels[1];
   const auto& l = devices[static_cast<std::size_t>(left_)];
-  top_speed_ = std::fmax(std::fabs(l.min), std::fabs(l.max));
+  const auto& r = devices[static_cast<std::size_t>(right_)];
+  // V and dV are normalised by one top speed, half the wheels' span
+  if (l.min != r.min || l.max != r.max || l.min != -l.max) {
+    throw std::invalid_argument(
+        "obstacle_avoidance needs two wheels with the same speed range, symmetric about 0 (" +
+        l.name + " and " + r.name + " are not)");
+  }
+  top_speed_ = l.max;
 }
 
 double ObstacleAvoidance::phi(double left, double right, double top_speed, double proximity) {

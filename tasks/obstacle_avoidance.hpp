@@ -9,7 +9,8 @@
 // blind, so it earns nothing; and a touch reads as the maximum, as an infrared sensor does
 // when touching. With the literal formula evolution finds controllers that reverse into
 // walls (docs/results.md).
-// Needs exactly two JOINT_VELOCITY actuators (left first) and at least one PROXIMITY sensor.
+// Needs exactly two JOINT_VELOCITY actuators (left first) with the same speed range, symmetric
+// about 0 (its max is the top speed), and at least one PROXIMITY sensor.
 
 #include "tasks/task.hpp"
 

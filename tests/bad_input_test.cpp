@@ -98,6 +98,14 @@ TEST(BadInputTest, ConfigWithUnknownFieldOrValueOutOfRange) {
           {"burst.pbtxt", "esp.burst_fraction", "'0'"});
   refused("pose.pbtxt", "pose: \"start\"", "pose: \"moon\"",
           {"pose.pbtxt", "task.start[0].pose", "'moon'"});
+  refused("hidden.pbtxt", "mutation_rate: 0.4", "mutation_rate: 0.4 max_hidden_units: 4",
+          {"hidden.pbtxt", "esp.max_hidden_units", "'4'"});
+  refused("lesion.pbtxt", "mutation_rate: 0.4", "mutation_rate: 0.4 lesion_threshold: nan",
+          {"lesion.pbtxt", "esp.lesion_threshold", "nan"});
+  refused("start.pbtxt", "pose: \"start\"", "pose: \"start\" x_m: inf",
+          {"start.pbtxt", "task.start[0].x_m", "inf"});
+  refused("long.pbtxt", "episode_s: 15", "episode_s: 86400",  // 1,728,000 ticks of 50 ms
+          {"long.pbtxt", "task.episode_s", "longer than 1000000 control periods"});
 }
 
 TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
@@ -120,6 +128,21 @@ TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
   expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion",
                                              (dir / "run/champion.pbtxt").string(), "--start", "1,2"}),
                         {"--start", "'1,2'"});
+  // an episode too long to keep in memory, or shorter than a tick
+  for (const char* duration : {"1e300", "inf", "2e8", "0.001"}) {
+    expect_one_clear_line(
+        run("evolver_node", {"evaluate", "--inprocess", "--champion",
+                             (dir / "run/champion.pbtxt").string(), "--duration-s", duration}),
+        {"command line", "--duration-s"});
+  }
+}
+
+TEST(BadInputTest, CommandLineTheParserRefusesIsBadInputToo) {
+  // status 2, as any bad input (the launchers do not restart what refused its input)
+  EXPECT_EQ(run("evolver_node", {"evolve", "--generations", "abc"}).code, 2);
+  EXPECT_EQ(run("ihu_node", {"--no-such-option"}).code, 2);
+  EXPECT_EQ(run("physics_node", {"--no-such-option"}).code, 2);
+  EXPECT_EQ(run("evolver_node", {"--help"}).code, 0);
 }
 
 }  // namespace

@@ -73,6 +73,31 @@ TEST(ExperimentTest, RandomStartsAreSeededPerGenerationAndClearOfBoxes) {
     }
   }
   EXPECT_TRUE(differs);
+
+  // no clearance asked for: still never inside a box (the world's bounding box is the walls'
+  // outer edge, so a draw inside a wall is likely among 200)
+  l.experiment.mutable_task()->set_start_clearance_m(0);
+  l.experiment.mutable_task()->set_random_starts(200);
+  for (const EpisodeStart& s : generation_starts(l.experiment, l.robot, 0)) {
+    if (!s.place) continue;
+    for (const auto& box : l.robot.spec.world().box()) {
+      const double cs = std::cos(box.yaw_rad()), sn = std::sin(box.yaw_rad());
+      const double dx = s.x_m - box.centre_m().x(), dy = s.y_m - box.centre_m().y();
+      const bool inside = std::fabs(cs * dx + sn * dy) < box.size_m().x() / 2 &&
+                          std::fabs(-sn * dx + cs * dy) < box.size_m().y() / 2;
+      EXPECT_FALSE(inside) << box.name() << " " << s.x_m << "," << s.y_m;
+    }
+  }
+  // a clearance no start can keep: refused when the experiment is loaded, naming the file
+  l.experiment.mutable_task()->set_start_clearance_m(0.6);
+  try {
+    validate_experiment(l.experiment, l.robot, "x.pbtxt");
+    ADD_FAILURE() << "accepted a clearance no start can keep";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "x.pbtxt: task.start_clearance_m: no free start found in the world of robot "
+              "two_wheeled (value '0.6')");
+  }
 }
 
 TEST(ExperimentTest, OutOfRangeFieldsAreNamed) {

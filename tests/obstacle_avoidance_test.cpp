@@ -50,6 +50,18 @@ TEST(ObstacleAvoidanceTest, NeedsTwoWheelsAndAProximitySensor) {
   devices.pop_back();
   EXPECT_THROW(make_task(kObstacleAvoidance, devices), std::invalid_argument);
   EXPECT_THROW(make_task("juggling", wheeled()), std::invalid_argument);
+  // the normalisation needs one speed range, symmetric: one wheel or both off it
+  for (auto [min, max] : {std::pair{-10.0, 12.0}, std::pair{0.0, 10.0}}) {
+    auto asymmetric = wheeled();
+    asymmetric[3].min = min;
+    asymmetric[3].max = max;
+    EXPECT_THROW(make_task(kObstacleAvoidance, asymmetric), std::invalid_argument)
+        << min << " " << max;
+    asymmetric[2].min = min;
+    asymmetric[2].max = max;
+    EXPECT_THROW(make_task(kObstacleAvoidance, asymmetric), std::invalid_argument)
+        << "both " << min << " " << max;
+  }
 }
 
 }  // namespace
