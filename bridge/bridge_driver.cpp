@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
+#include <string>
 
 #include "robot.pb.h"
 #include "society/quantisation.hpp"
@@ -16,6 +18,32 @@ uint64_t fnv1a(uint64_t hash, const void* data, std::size_t size) {
   }
   return hash;
 }
+
+namespace {
+
+// An episode request from the network, checked before any bridge acts on it: the evolver's
+// own limits (evolver_node/experiment.cpp), so a stray or damaged request is answered as a
+// failed episode instead of wedging or killing the bridge.
+void check_episode(const EpisodeStart& s) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!(s.control_period_s >= 1e-4 && s.control_period_s <= 1.0)) {
+    throw std::invalid_argument("episode control period must be in [1e-4, 1] s, got " +
+                                std::to_string(s.control_period_s));
+  }
+  if (s.substeps < 1 || s.substeps > 10000) {
+    throw std::invalid_argument("episode substeps must be in [1, 10000], got " +
+                                std::to_string(s.substeps));
+  }
+  if (s.ticks < 1 || s.ticks > kMaxEpisodeTicks) {
+    throw std::invalid_argument("episode ticks must be in [1, " + std::to_string(kMaxEpisodeTicks) +
+                                "], got " + std::to_string(s.ticks));
+  }
+  if (s.place && !(finite(s.x_m) && finite(s.y_m) && finite(s.yaw_rad))) {
+    throw std::invalid_argument("episode start position must be finite");
+  }
+}
+
+}  // namespace
 
 // Robot-agnostic measurements every episode reports, whatever the task.
 struct BridgeDriver::Odometry {
@@ -136,9 +164,11 @@ void BridgeDriver::try_begin() {
   result_.evaluation = e;
   result_.trajectory_digest = kFnvOffset;
   try {
+    check_episode(*start_);
     task_ = tasks::make_task(start_->task, bridge_.devices(), start_->rules,
                              start_->contact_debounce_ticks);
     bridge_.begin_episode(*start_);
+    result_.trajectory.reserve(4 * static_cast<std::size_t>(start_->ticks));
   } catch (const std::exception& error) {
     finish(false, error.what());
     return;
@@ -149,7 +179,6 @@ void BridgeDriver::try_begin() {
   std::fill(previous_.begin(), previous_.end(), 0.0);
   std::fill(have_output_.begin(), have_output_.end(), 0);
   output_count_ = 0;
-  result_.trajectory.reserve(4 * static_cast<std::size_t>(start_->ticks));
   send_frame();
   if (start_->dispatched_ns != 0) {
     const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(progress_.time_since_epoch()).count();

@@ -1,6 +1,8 @@
 #include "dds/serial_executor.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <iostream>
 
 namespace ihu::dds {
 
@@ -29,7 +31,21 @@ void SerialExecutor::run(uint64_t id, std::function<void()> task) {
     }
     {
       std::lock_guard<std::mutex> running(run_mutex_);
-      item.task();
+      bool closed = false;
+      {
+        // close() may have run between the pop and this lock: its owner may be gone
+        std::lock_guard<std::mutex> lock(queue_mutex_);
+        closed = closed_.count(item.id) > 0;
+      }
+      if (!closed) {
+        try {
+          item.task();
+        } catch (const std::exception& error) {
+          // never into the DDS thread that handed the task in (it would end the process) and
+          // never leaving the queue without a drainer
+          std::cerr << "serial executor: a task failed: " << error.what() << std::endl;
+        }
+      }
     }
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);

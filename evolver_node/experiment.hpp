@@ -24,9 +24,6 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
 esp::EspParams esp_params(const schema::Experiment& e);
 NetworkShape network_shape(const schema::Experiment& e, const RobotDescription& robot);
 uint32_t episode_ticks(const schema::Experiment& e);
-// An episode's ticks are bounded: every tick's trajectory (and a gait record's readings) is
-// kept in memory.
-inline constexpr uint32_t kMaxEpisodeTicks = 1000000;
 // InputError(file, field, ...) unless the episode is 1..kMaxEpisodeTicks control periods.
 void require_episode_ticks(const schema::Experiment& e, const std::string& file,
                            const std::string& field);

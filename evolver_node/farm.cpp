@@ -75,31 +75,33 @@ void Farm::on_manifest(const Manifest& m) {
   }
 }
 
-std::size_t Farm::societies() const {
-  std::size_t n = 0;
-  for (const auto& [id, s] : societies_) n += s->endpoint && s->alive ? 1 : 0;
-  return n;
-}
-
 void Farm::wait_for_societies(std::size_t count) {
   const auto deadline = Clock::now() + options_.discovery_timeout;
   for (;;) {
     std::size_t ready = 0;
-    std::vector<uint32_t> to_open;
+    // societies to open, and their manifests as they were: the map and the manifests change
+    // on DDS threads (heartbeats), so they are read only inside spin_until
+    struct Joining {
+      uint32_t id;
+      Society* society;
+      Manifest manifest;
+    };
+    std::vector<Joining> to_open;
     fabric_.spin_until(
         [&] {
           ready = 0;
           to_open.clear();
           for (const auto& [id, s] : societies_) {
-            if (s->manifest.complete && !s->endpoint) to_open.push_back(id);
+            if (s->manifest.complete && !s->endpoint) to_open.push_back({id, s.get(), s->manifest});
             ready += s->ready() ? 1 : 0;
           }
           return ready >= count || !to_open.empty();
         },
         std::chrono::milliseconds(100));
     // open endpoints here, on the caller's thread, not inside a DDS listener
-    for (uint32_t id : to_open) {
-      Society* s = societies_[id].get();
+    for (const Joining& joining : to_open) {
+      const uint32_t id = joining.id;
+      Society* s = joining.society;
       EndpointSpec spec;
       spec.name = "evolver:society" + std::to_string(id);
       spec.society = id;
@@ -111,9 +113,9 @@ void Farm::wait_for_societies(std::size_t count) {
       });
       endpoint->start();
       fabric_.spin_until([&] { s->endpoint = std::move(endpoint); return true; }, std::chrono::milliseconds(0));
-      std::clog << "farm: society " << id << " (" << s->manifest.robot << ", "
-                << wiring_name(s->manifest.wiring) << ", host " << s->manifest.host << ", "
-                << s->manifest.devices.size() << " IHUs) joined" << std::endl;
+      const Manifest& m = joining.manifest;
+      std::clog << "farm: society " << id << " (" << m.robot << ", " << wiring_name(m.wiring)
+                << ", host " << m.host << ", " << m.devices.size() << " IHUs) joined" << std::endl;
     }
     if (ready >= count) return;
     if (Clock::now() > deadline) {

@@ -68,7 +68,6 @@ class Farm {
 
   // Waits for `count` complete societies of the robot; throws std::runtime_error on timeout.
   void wait_for_societies(std::size_t count);
-  std::size_t societies() const;
 
   // Runs every request; result i answers request i. Throws std::runtime_error if no society
   // is left or an episode failed on the bridge.

@@ -86,7 +86,10 @@ void IhuUnit::on_chromosome(const ChromosomePush& c) {
   }
   if (index_ < 0 || c.device != index_) return;  // addressed to another IHU
   NetworkShape shape{c.kind, static_cast<int>(devices_.size()), c.hidden};
-  if (c.hidden < 1 || static_cast<int>(c.weights.size()) != shape.weight_count()) {
+  // a network ESP can make (1-64 hidden units, a known kind) of exactly its weights
+  const bool known_kind = c.kind == NetworkKind::kFeedForward || c.kind == NetworkKind::kRecurrent;
+  if (c.hidden < 1 || c.hidden > 64 || !known_kind ||
+      static_cast<int>(c.weights.size()) != shape.weight_count()) {
     ++counters_.rejected;
     return;
   }

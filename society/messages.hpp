@@ -72,6 +72,11 @@ struct IhuReady {
   uint16_t device = 0;
 };
 
+// An episode's ticks are bounded: a bridge keeps every tick's trajectory (and a gait record's
+// readings) in memory. The evolver refuses longer experiments; a bridge refuses longer
+// episodes.
+inline constexpr uint32_t kMaxEpisodeTicks = 1000000;
+
 // Evolver -> bridge.
 struct EpisodeStart {
   uint32_t society = 0;

@@ -50,6 +50,10 @@ void validate_device(const std::string& file, const std::string& field,
   if (d.name().empty()) {
     throw InputError(file, field + ".name", "must be set", "");
   }
+  // device names travel in DDS messages bounded to 48 characters, and in measurement names
+  if (d.name().size() > 32) {
+    throw InputError(file, field + ".name", "must be at most 32 characters", d.name());
+  }
   if (d.kind() == schema::Device::KIND_UNSET) {
     throw InputError(file, field + ".kind", "must be SENSOR or ACTUATOR", "KIND_UNSET");
   }
@@ -73,6 +77,10 @@ void validate_device(const std::string& file, const std::string& field,
   } else if (!urdf.getLink(d.link())) {
     throw InputError(file, field + ".link", "no such link in the URDF", d.link());
   }
+  if (!std::isfinite(d.min()))
+    throw InputError(file, field + ".min", "must be finite", num(d.min()));
+  if (!std::isfinite(d.max()))
+    throw InputError(file, field + ".max", "must be finite", num(d.max()));
   if (!(d.min() < d.max())) {
     throw InputError(file, field + ".max", "must exceed min " + num(d.min()), num(d.max()));
   }
@@ -87,6 +95,10 @@ void validate_device(const std::string& file, const std::string& field,
   } else {
     if (!(d.resolution() > 0) || d.resolution() > d.max() - d.min()) {
       throw InputError(file, field + ".resolution", "must be in (0, max - min]",
+                       num(d.resolution()));
+    }
+    if ((d.max() - d.min()) / d.resolution() > 1e6) {  // quantisation steps fit an int
+      throw InputError(file, field + ".resolution", "gives more than 1e6 steps over [min, max]",
                        num(d.resolution()));
     }
   }
@@ -167,6 +179,9 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
 
   if (spec.name() != name) {
     throw InputError(file, "name", "must equal the folder name " + name, spec.name());
+  }
+  if (name.size() > 32) {  // robot names travel in DDS messages bounded to 48 characters
+    throw InputError(file, "name", "must be at most 32 characters", name);
   }
   robot.name = name;
   std::filesystem::path urdf_dir = robot.directory;

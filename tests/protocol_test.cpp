@@ -3,14 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <limits>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
 #include "evolver_node/champion.hpp"
 #include "evolver_node/composer.hpp"
 #include "evolver_node/esp/rng.hpp"
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/farm.hpp"
-
-#include <optional>
-#include <set>
 #include "test_support.hpp"
 
 namespace ihu {
@@ -98,6 +102,44 @@ TEST(ProtocolTest, ForeignStaleAndOldSamplesAreCountedNeverUsed) {
   }
 }
 
+// A damaged or stray request is refused by the bridge (a failed result) before it acts on it:
+// it neither allocates a huge trajectory nor wedges in a huge step.
+TEST(ProtocolTest, AnEpisodeRequestBeyondTheLimitsIsAnsweredAsFailedAndTheBridgeGoesOn) {
+  Fixture f;
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, f.robot, Wiring::kRelay, 0);
+  evolver::Farm farm(bus, {f.robot.name});
+  farm.wait_for_societies(1);
+  struct Bad {
+    const char* what;
+    std::function<void(EpisodeStart&)> damage;
+  };
+  const Bad bad[] = {
+      {"ticks", [](EpisodeStart& s) { s.ticks = 4294967295u; }},  // 137 GB of trajectory
+      {"substeps", [](EpisodeStart& s) { s.substeps = 2000000000; }},
+      {"control period",
+       [](EpisodeStart& s) { s.control_period_s = std::numeric_limits<double>::infinity(); }},
+      {"start position", [](EpisodeStart& s) {
+         s.place = true;
+         s.x_m = std::numeric_limits<double>::quiet_NaN();
+       }}};
+  for (const Bad& b : bad) {
+    evolver::EvaluationRequest request = f.request;
+    b.damage(request.episode);
+    try {
+      farm.run({request});
+      ADD_FAILURE() << b.what << ": the bridge ran it";
+    } catch (const std::runtime_error& e) {  // the farm reports a failed episode so
+      EXPECT_NE(std::string(e.what()).find("episode failed: episode " + std::string(b.what)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const EpisodeResult good = farm.run({f.request}).front();
+  EXPECT_TRUE(good.ok) << good.error;
+  EXPECT_EQ(good.ticks, 60u);
+}
+
 TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {
   Fixture f;
   InProcessBus bus;
@@ -109,6 +151,15 @@ TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {
   endpoint->send(push);
   bus.spin_until([] { return false; }, std::chrono::milliseconds(0));
   EXPECT_EQ(society.units()[1]->counters().rejected, 1u);
+  EXPECT_EQ(society.units()[1]->evaluation(), 0u);
+  // more hidden units than ESP makes, and a kind that does not exist: rejected before any
+  // weight count is computed from them
+  endpoint->send(
+      ChromosomePush{0, 6, 1, NetworkKind::kRecurrent, 65535, std::vector<double>(48, 0.0)});
+  endpoint->send(
+      ChromosomePush{0, 7, 1, static_cast<NetworkKind>(7), 8, std::vector<double>(48, 0.0)});
+  bus.spin_until([] { return false; }, std::chrono::milliseconds(0));
+  EXPECT_EQ(society.units()[1]->counters().rejected, 3u);
   EXPECT_EQ(society.units()[1]->evaluation(), 0u);
 }
 

@@ -96,6 +96,24 @@ TEST(RobotDescriptionTest, OutOfRangeValuesNameFieldAndValue) {
   spec.replace(spec.find("type: JOINT_POSITION"), 20, "type: JOINT_ANGLE");
   e = load_error(spec);
   EXPECT_NE(e.find("device[1].type"), std::string::npos) << e;
+
+  // what the wire and the quantisation cannot carry: long names, infinite ranges, more
+  // steps than an int
+  const struct {
+    const char* from;
+    const char* to;
+    const char* field;
+  } refusals[] = {
+      {"name: \"angle\"", "name: \"angle_of_the_shoulder_joint_in_radians\"", "device[0].name"},
+      {"min: -1 max: 1 resolution: 0.1", "min: -inf max: 1 resolution: 0.1", "device[0].min"},
+      {"min: -1 max: 1 resolution: 0.1", "min: -1 max: 1 resolution: 1e-9",
+       "device[0].resolution"}};
+  for (const auto& r : refusals) {
+    spec = kSpec;
+    spec.replace(spec.find(r.from), std::string(r.from).size(), r.to);
+    e = load_error(spec);
+    EXPECT_NE(e.find(r.field), std::string::npos) << r.to << ": " << e;
+  }
 }
 
 TEST(RobotDescriptionTest, DuplicateDeviceNamesAreRefused) {
