@@ -399,6 +399,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     *checkpoint.add_history() = to_proto(stats);
     checkpoint.set_best_generation(summary.best_generation);
     checkpoint.set_evaluations(summary.evaluations);
+    // the rows the checkpoint covers are on disk before it is: a crash of the machine
+    // between the two leaves files a resume can trim, never fewer rows than the checkpoint
+    for (const auto& f : {csv_file, best_file, timing_file}) sync_file(f);
+    if (has_rules) sync_file(rules_file);
     write_checkpoint(options.run_dir, checkpoint);
 
     // fitness to 4 significant digits: tasks differ by orders of magnitude (stand ~1e-5)

@@ -94,7 +94,10 @@ std::string top_view_svg(const std::string& title, const std::vector<TopViewBox>
   for (const auto& [x, y] : path) grow(x, y);
   if (hi_x < lo_x) lo_x = lo_y = -1, hi_x = hi_y = 1;
   const double size = 560, margin = 20;
-  const double scale = (size - 2 * margin) / std::max(hi_x - lo_x, hi_y - lo_y);
+  // a path that never moved (and no boxes) spans nothing: show 1 m around it
+  const double extent = std::max(hi_x - lo_x, hi_y - lo_y);
+  if (!(extent > 1e-9)) lo_x -= 0.5, lo_y -= 0.5;
+  const double scale = (size - 2 * margin) / (extent > 1e-9 ? extent : 1.0);
   auto sx = [&](double x) { return margin + (x - lo_x) * scale; };
   auto sy = [&](double y) { return size - margin - (y - lo_y) * scale; };  // y up
 

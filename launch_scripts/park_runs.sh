@@ -36,8 +36,19 @@ case $verb in
       [ -f "$run/checkpoint.pb" ] || { echo "park_runs.sh save: $run/checkpoint.pb: no checkpoint (value '$run')" >&2; exit 2; }
       name=$(basename "$(cd "$run" && pwd)")
       archive=$dir/$name.tar.xz
+      # a copy, the checkpoint first: if the run is still going, every file copied after it can
+      # only be ahead of it, which a resume trims (the other way round would not resume)
+      stage=$(mktemp -d "$dir/.stage.XXXXXX")
+      mkdir "$stage/$name"
+      cp -p "$run/checkpoint.pb" "$stage/$name/"
+      for f in "$run"/* "$run"/.[!.]*; do
+        [ -e "$f" ] || continue
+        case ${f##*/} in checkpoint.pb|checkpoint.previous.pb) continue ;; esac
+        cp -pR "$f" "$stage/$name/"
+      done
       # write then rename: an interrupted save never leaves a half archive under the real name
-      tar -C "$run/.." --exclude=checkpoint.previous.pb -cJf "$archive.partial" "$name"
+      tar -C "$stage" -cJf "$archive.partial" "$name"
+      rm -rf "$stage"
       mv "$archive.partial" "$archive"
       ihu_log "parked $run -> $archive ($(du -k "$archive" | cut -f1) kB)"
     done
@@ -55,7 +66,16 @@ case $verb in
         ihu_log "kept $runs_root/$name: it has its own checkpoint (not overwritten by $archive)"
         continue
       fi
-      tar -C "$runs_root" -xJf "$archive"
+      # unpacked aside, then moved in: an interrupted restore leaves no half run to resume
+      stage=$(mktemp -d "$runs_root/.restore.XXXXXX")
+      tar -C "$stage" -xJf "$archive"
+      if [ -e "$runs_root/$name" ]; then
+        cp -pR "$stage/$name/." "$runs_root/$name/"  # a directory without a checkpoint: filled in
+        rm -rf "$stage"
+      else
+        mv "$stage/$name" "$runs_root/$name"
+        rmdir "$stage"
+      fi
       ihu_log "restored $archive -> $runs_root/$name"
     done
     ;;

@@ -66,9 +66,18 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
     }
     done += static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
+  const bool synced = ::fsync(fd) == 0;
+  const bool closed = ::close(fd) == 0;
+  if (!synced || !closed) throw std::runtime_error(tmp.string() + ": could not be made durable");
   std::filesystem::rename(tmp, file);
+}
+
+void sync_file(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error(file.string() + ": cannot be opened to sync");
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (!synced) throw std::runtime_error(file.string() + ": could not be made durable");
 }
 
 void write_text_proto(const std::filesystem::path& file, const google::protobuf::Message& message) {

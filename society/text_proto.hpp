@@ -20,5 +20,7 @@ void write_text_proto(const std::filesystem::path& file, const google::protobuf:
 
 // Writes bytes to `file` atomically (temporary file, fsync, then rename).
 void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);
+// Makes what was written to `file` (through any stream, flushed) durable: fsync.
+void sync_file(const std::filesystem::path& file);
 
 }  // namespace ihu

@@ -220,6 +220,39 @@ TEST(EspTest, SecondStagnationWithoutGainLesionsAndShrinksEveryNetwork) {
   EXPECT_EQ(esp.network_weights(esp.trials()[0], 1).size(), 2u * 6u);
 }
 
+TEST(EspTest, ANetworkOfOneUnitKeepsItInItsLesionTrialAndGrows) {
+  // one network of a single unit: leaving it out would send a network of no units
+  EspParams p = small();
+  p.hidden_units = 1;
+  const NeuronLayout layout{3, true, 1};
+  Esp esp(p, 1, layout, 8);
+  while (!esp.lesion_generation()) esp.tell(flat_or(esp, 1.0));
+  ASSERT_EQ(esp.trials().size(), 1u);
+  EXPECT_EQ(esp.trials()[0].neuron[0], Team::kBest);
+  EXPECT_EQ(esp.team_hidden(esp.trials()[0], 0), 1);
+  // even when "leaving it out" costs nothing, its only unit is one it needs: a unit is added
+  const GenerationStats& st = esp.tell(flat_or(esp, 1.0));
+  EXPECT_TRUE(st.lesion);
+  EXPECT_EQ(st.hidden_change, 1);
+  EXPECT_EQ(esp.hidden(0), 2);
+}
+
+TEST(EspTest, ARescoreUnderANewFunctionCancelsALesionScheduledUnderTheOld) {
+  const NeuronLayout layout{3, true, 1};
+  Esp esp(small(), 1, layout, 8);
+  while (!esp.lesion_generation()) esp.tell(flat_or(esp, 1.0));
+  esp.rescore_best(0.5);  // e.g. a rule switched on after the generation that scheduled it
+  EXPECT_FALSE(esp.lesion_generation());
+  EXPECT_EQ(esp.trials().size(), 120u);  // a normal generation: 10 trials per neuron x 12
+  // and the same after a checkpoint: the state carries the redrawn generation
+  Esp copy(small(), 1, layout, 99);
+  copy.restore(esp.state());
+  EXPECT_FALSE(copy.lesion_generation());
+  ASSERT_EQ(copy.trials().size(), esp.trials().size());
+  for (std::size_t t = 0; t < esp.trials().size(); ++t)
+    EXPECT_EQ(copy.trials()[t].neuron, esp.trials()[t].neuron);
+}
+
 TEST(EspTest, LesionThatHurtsAddsAUnit) {
   const NeuronLayout layout{3, true, 1};
   Esp esp(small(), 1, layout, 8);

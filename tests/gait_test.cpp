@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "evolver_node/svg_plot.hpp"
 #include "robot.pb.h"
 
 namespace ihu::evolver {
@@ -68,6 +69,15 @@ TEST(GaitTest, AnEpisodeWithoutADeviceTraceIsRefused) {
   EXPECT_THROW(analyse_gait(r, devices(), 0.5), std::invalid_argument);
   r.device_trace.clear();
   EXPECT_THROW(analyse_gait(r, devices(), 0.5), std::invalid_argument);
+}
+
+TEST(TopViewTest, APathThatNeverMovedInAWorldWithoutBoxesIsDrawnNotNaN) {
+  const std::string one_point = top_view_svg("still", {}, {{0.25, -0.5}});
+  const std::string still = top_view_svg("still", {}, {{0.25, -0.5}, {0.25, -0.5}});
+  for (const std::string& svg : {one_point, still}) {
+    EXPECT_EQ(svg.find("nan"), std::string::npos) << svg;
+    EXPECT_EQ(svg.find("inf"), std::string::npos) << svg;
+  }
 }
 
 }  // namespace

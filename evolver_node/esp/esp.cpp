@@ -63,12 +63,17 @@ void Esp::draw_trials() {
   trials_.clear();
   const std::size_t subpops = population_.size();
   if (lesion_next_) {
-    // the best team with one unit left out, for every unit of every network
-    for (std::size_t s = 0; s < subpops; ++s) {
-      Team t;
-      t.neuron.assign(subpops, Team::kBest);
-      t.neuron[s] = Team::kLesioned;
-      trials_.push_back(std::move(t));
+    // the best team with one unit left out, for every unit of every network; a network of
+    // one unit cannot lose it (a network of no units is no network), so its trial is the
+    // best team whole, and adapt_size counts that unit as one the network needs
+    for (int net = 0; net < networks_; ++net) {
+      for (int h = 0; h < hidden(net); ++h) {
+        Team t;
+        t.neuron.assign(subpops, Team::kBest);
+        if (hidden(net) > 1)
+          t.neuron[static_cast<std::size_t>(first_subpopulation(net) + h)] = Team::kLesioned;
+        trials_.push_back(std::move(t));
+      }
     }
     return;
   }
@@ -250,7 +255,9 @@ int Esp::adapt_size(std::span<const double> lesion_fitness) {
         best_unit = h;
       }
     }
-    if (lesion_fitness[static_cast<std::size_t>(first + best_unit)] >= threshold && hidden(net) > params_.min_hidden) {
+    const bool dispensable =
+        hidden(net) > 1 && lesion_fitness[static_cast<std::size_t>(first + best_unit)] >= threshold;
+    if (dispensable && hidden(net) > params_.min_hidden) {
       remove_unit(net, best_unit);
       --stats_.hidden_change;
       ++removed;
@@ -378,6 +385,10 @@ void Esp::rescore_best(double fitness) {
     phase_has_best_ = false;
     phase_gain_ = false;
     has_centre_ = false;
+  }
+  if (lesion_next_) {  // scheduled under the old function: a normal generation instead
+    lesion_next_ = false;
+    draw_trials();
   }
 }
 
