@@ -46,6 +46,19 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
   require_range(file, "esp.burst_fraction", esp.burst_fraction(), 1e-9, 1.0);
   require_range(file, "esp.max_hidden_units", esp.max_hidden_units(), esp.hidden_units(), 64);
   require_range(file, "esp.lesion_threshold", esp.lesion_threshold(), 0.0, 1.0);
+  {
+    // the largest network the run can make must fit one chromosome message
+    NetworkShape largest = network_shape(e, robot);
+    const bool grows = esp.adapt_size();
+    largest.hidden = grows ? esp.max_hidden_units() : esp.hidden_units();
+    if (largest.weight_count() > kMaxChromosomeWeights) {
+      throw InputError(file, grows ? "esp.max_hidden_units" : "esp.hidden_units",
+                       "networks of " + std::to_string(largest.weight_count()) +
+                           " weights exceed the " + std::to_string(kMaxChromosomeWeights) +
+                           " a chromosome message carries",
+                       str(largest.hidden));
+    }
+  }
   require_range(file, "control_period_s", e.control_period_s(), 1e-4, 1.0);
   require_range(file, "substeps", e.substeps(), 1, 10000);
   require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);

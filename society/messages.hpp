@@ -76,6 +76,8 @@ struct IhuReady {
 // readings) in memory. The evolver refuses longer experiments; a bridge refuses longer
 // episodes.
 inline constexpr uint32_t kMaxEpisodeTicks = 1000000;
+// The most weights a ChromosomePush carries (idl/society.idl: sequence<double, 8192>).
+inline constexpr int kMaxChromosomeWeights = 8192;
 
 // Evolver -> bridge.
 struct EpisodeStart {

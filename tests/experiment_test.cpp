@@ -141,6 +141,26 @@ TEST(ExperimentTest, RuleSwitchesTurnTheWalkRulesOnInTheirOrder) {
   EXPECT_EQ(rules_on(Loaded{}.experiment, 0), 0u);
 }
 
+TEST(ExperimentTest, NetworksLargerThanAChromosomeMessageAreRefused) {
+  const auto robots = testing::source_dir() / "robots";
+  RobotDescription big = load_robot(robots, "aibo_ers7");
+  while (big.devices.size() < 64) big.devices.push_back(big.devices.back());  // 64 inputs
+  schema::Experiment e =
+      load_experiment(testing::source_dir() / "experiments/aibo_walk.pbtxt", robots);
+  e.mutable_esp()->set_max_hidden_units(64);  // recurrent: 64 x (64 + 1 + 64 + 1) = 8320 weights
+  try {
+    validate_experiment(e, big, "x.pbtxt");
+    ADD_FAILURE() << "accepted networks of 8320 weights";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "x.pbtxt: esp.max_hidden_units: networks of 8320 weights exceed the 8192 a "
+              "chromosome message "
+              "carries (value '64')");
+  }
+  e.mutable_esp()->set_max_hidden_units(62);  // 62 x 128 = 7936
+  EXPECT_NO_THROW(validate_experiment(e, big, "x.pbtxt"));
+}
+
 TEST(ExperimentTest, BadRuleSwitchesAreNamed) {
   const auto robots = testing::source_dir() / "robots";
   const RobotDescription aibo = load_robot(robots, "aibo_ers7");
