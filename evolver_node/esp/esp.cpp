@@ -456,6 +456,44 @@ void Esp::restore(const EspState& s) {
     shape_error("best team of " + std::to_string(s.best_neurons.size()) + " neurons / " +
                 std::to_string(s.best_networks.size()) + " networks");
   }
+  for (int h : s.hidden) {
+    if (h > params_.max_hidden) shape_error("a network of " + std::to_string(h) + " hidden units");
+  }
+  if (s.lesion_next && !s.has_best) shape_error("lesion trials without a best team");
+  // every per-subpopulation neuron list (best team, phase best, burst centre) has the genes
+  // of its network, as the population does
+  const auto check_genes = [&](const std::vector<std::vector<double>>& neurons, const char* what) {
+    std::size_t at = 0;
+    for (std::size_t net = 0; net < s.hidden.size(); ++net) {
+      const auto genes = static_cast<std::size_t>(layout_.genes(s.hidden[net]));
+      for (int h = 0; h < s.hidden[net]; ++h, ++at) {
+        if (neurons[at].size() != genes) {
+          shape_error(std::string(what) + " neuron of " + std::to_string(neurons[at].size()) +
+                      " genes, expected " + std::to_string(genes));
+        }
+      }
+    }
+  };
+  if (s.has_best) {
+    check_genes(s.best_neurons, "a best-team");
+    for (std::size_t net = 0; net < s.best_hidden.size(); ++net) {
+      const NeuronLayout& l = layout_;
+      const int h = s.best_hidden[net];
+      if (h < 1 || h > params_.max_hidden ||
+          s.best_networks[net].size() !=
+              static_cast<std::size_t>(h) * static_cast<std::size_t>(l.genes(h))) {
+        shape_error("a best network of " + std::to_string(s.best_networks[net].size()) +
+                    " weights and " + std::to_string(h) + " hidden units");
+      }
+    }
+  }
+  if (params_.phases && ((s.phase_has_best && s.phase_neurons.size() != subpops) ||
+                         (s.has_centre && s.centre_neurons.size() != subpops))) {
+    shape_error("phase best of " + std::to_string(s.phase_neurons.size()) + " / centre of " +
+                std::to_string(s.centre_neurons.size()) + " neurons");
+  }
+  if (params_.phases && s.phase_has_best) check_genes(s.phase_neurons, "a phase-best");
+  if (params_.phases && s.has_centre) check_genes(s.centre_neurons, "a burst-centre");
   generation_ = s.generation;
   hidden_ = s.hidden;
   population_ = s.population;
@@ -469,11 +507,6 @@ void Esp::restore(const EspState& s) {
   burst_best_ = s.burst_best;
   lesion_next_ = s.lesion_next;
   performance_queue_ = s.performance_queue;
-  if (params_.phases && ((s.phase_has_best && s.phase_neurons.size() != subpops) ||
-                         (s.has_centre && s.centre_neurons.size() != subpops))) {
-    shape_error("phase best of " + std::to_string(s.phase_neurons.size()) + " / centre of " +
-                std::to_string(s.centre_neurons.size()) + " neurons");
-  }
   phase_has_best_ = s.phase_has_best;
   phase_best_fitness_ = s.phase_best_fitness;
   phase_neurons_ = s.phase_neurons;
