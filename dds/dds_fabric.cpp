@@ -5,11 +5,6 @@
 #include <array>
 #include <atomic>
 #include <cstdlib>
-#include <iostream>
-#include <map>
-#include <mutex>
-#include <stdexcept>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -20,9 +15,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <stdexcept>
 
 #include "dds/serial_executor.hpp"
 #include "dds/translate.hpp"
+#include "society/input_error.hpp"
 #include "societyPubSubTypes.h"
 
 namespace ihu::dds {
@@ -88,6 +88,7 @@ struct DdsFabric::Impl {
   fdds::DomainParticipant* participant = nullptr;
   std::string participant_profile;  // "<it>_<topic>_writer" overrides "ihu_<topic>_writer"
   std::string pool;
+  std::filesystem::path profiles_file;  // for the messages of a missing profile
   std::array<fdds::Topic*, kTopicCount> topics{};
   SerialExecutor executor;
   std::atomic<uint64_t> next_id{1};
@@ -158,13 +159,28 @@ class DdsEndpoint : public Endpoint {
       : fabric_(fabric), spec_(spec), id_(fabric.next_id++),
         inbox_(std::make_shared<Inbox>()) {
     inbox_->receiver = std::move(receiver);
+    try {
+      create(spec);
+    } catch (...) {
+      // no destructor runs for a half-built endpoint: what was made goes now, and no reader
+      // keeps a listener that is about to be freed
+      release();
+      throw;
+    }
+  }
+
+  ~DdsEndpoint() override { release(); }
+
+ private:
+  void create(const EndpointSpec& spec) {
     for (Topic t : spec.says) {
       fdds::Publisher* pub = publisher(partition_of(fabric_.pool, t, spec));
       fdds::DataWriterQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_writer";
       if (pub->get_datawriter_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
           pub->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-        throw std::runtime_error("DDS profile " + profile + " missing");
+        throw InputError(fabric_.profiles_file.string(), "profile", "missing from the file",
+                         profile);
       }
       writers_[static_cast<std::size_t>(t)] = pub->create_datawriter(fabric_.topic(t), qos);
       if (!writers_[static_cast<std::size_t>(t)]) throw std::runtime_error("cannot create writer " + profile);
@@ -176,7 +192,8 @@ class DdsEndpoint : public Endpoint {
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_reader";
       if (sub->get_datareader_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
           sub->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-        throw std::runtime_error("DDS profile " + profile + " missing");
+        throw InputError(fabric_.profiles_file.string(), "profile", "missing from the file",
+                         profile);
       }
       auto& l = listeners_[static_cast<std::size_t>(t)];
       l = std::make_unique<Listener>(t, fabric_.executor, id_, inbox_);
@@ -186,7 +203,7 @@ class DdsEndpoint : public Endpoint {
     }
   }
 
-  ~DdsEndpoint() override {
+  void release() {
     fabric_.executor.close(id_);
     std::lock_guard<std::mutex> lock(fabric_.entities);
     for (auto& [partition, sub] : subscribers_) {
@@ -208,8 +225,11 @@ class DdsEndpoint : public Endpoint {
       }
       fabric_.participant->delete_publisher(pub);
     }
+    subscribers_.clear();
+    publishers_.clear();
   }
 
+ public:
   void send(const Message& message) override {
     const Topic t = topic_of(message);
     fdds::DataWriter* w = writers_[static_cast<std::size_t>(t)];
@@ -308,8 +328,9 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
   impl_->pool = parse_pool(options.pool, "pool");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   const auto file = options.profiles.empty() ? default_profiles_file() : options.profiles;
+  impl_->profiles_file = file;
   if (factory->load_XML_profiles_file(file.string()) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error(file.string() + ": Fast DDS cannot load this XML profile file");
+    throw InputError(file.string() + ": Fast DDS cannot load this XML profile file");
   }
   std::string profile = options.participant_profile;
   if (profile.empty()) {

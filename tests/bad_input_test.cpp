@@ -137,6 +137,21 @@ TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
   }
 }
 
+TEST(BadInputTest, ProfileFileWithoutAProfileTheNodeNeeds) {
+  ScratchDir dir("ihu_bad_profiles");
+  std::string xml = testing::read_text(testing::source_dir() / "dds/ihu_profiles.xml");
+  const auto from = xml.find("<data_reader profile_name=\"ihu_frame_reader\">");
+  ASSERT_NE(from, std::string::npos);
+  const std::string end = "</data_reader>";
+  xml.erase(from, xml.find(end, from) + end.size() - from);
+  write_text(dir / "profiles.xml", xml);
+  expect_one_clear_line(
+      run("ihu_node",
+          {"--robot", "two_wheeled", "--device", "left_ir", "--society", "0", "--domain", "93"},
+          {"IHU_DDS_PROFILES=" + (dir / "profiles.xml").string()}),
+      {"profiles.xml", "profile", "'ihu_frame_reader'"});
+}
+
 TEST(BadInputTest, CommandLineTheParserRefusesIsBadInputToo) {
   // status 2, as any bad input (the launchers do not restart what refused its input)
   EXPECT_EQ(run("evolver_node", {"evolve", "--generations", "abc"}).code, 2);
