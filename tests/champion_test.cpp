@@ -93,21 +93,25 @@ TEST(ChampionTest, AiboStandUpChampionReproducesItsFitness) {
   EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
 }
 
-const char* kAiboWalk = "robots/aibo_ers7/champions/walk_seed1.pbtxt";
-
-// The best walk so far (docs/results.md): its fitness under the rules it was measured with,
-// bit for bit, and every rule kept for the whole 20 s episode.
-TEST(ChampionTest, AiboWalkChampionReproducesItsFitnessKeepingEveryRule) {
-  const LoadedChampion c = load_champion(testing::source_dir() / kAiboWalk, testing::source_dir() / "robots");
-  ASSERT_EQ(c.champion.rules(), 15u);  // all four rules
-  auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
-  ASSERT_EQ(starts.size(), 1u);
-  starts.front().rules = c.champion.rules();
-  const EpisodeResult r = run_inprocess(c, starts).front();
-  EXPECT_EQ(r.fitness, c.champion.fitness());
-  EXPECT_GT(r.fitness, 0.0);
-  EXPECT_EQ(r.ticks, 625u);
-  EXPECT_EQ(r.measurement("broken_rule", -1), 0.0);
+// The best walks so far (docs/results.md), on the rigid model and on compliant paws: each
+// one's fitness under the rules it was measured with, bit for bit, and every rule kept for
+// the whole 20 s episode.
+TEST(ChampionTest, AiboWalkChampionsReproduceTheirFitnessKeepingEveryRule) {
+  for (const char* file : {"robots/aibo_ers7/champions/walk_seed1.pbtxt",
+                           "robots/aibo_ers7_soft_paws/champions/walk_small_burst_seed1.pbtxt"}) {
+    SCOPED_TRACE(file);
+    const LoadedChampion c =
+        load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
+    ASSERT_EQ(c.champion.rules(), 15u);  // all four rules
+    auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
+    ASSERT_EQ(starts.size(), 1u);
+    starts.front().rules = c.champion.rules();
+    const EpisodeResult r = run_inprocess(c, starts).front();
+    EXPECT_EQ(r.fitness, c.champion.fitness());
+    EXPECT_GT(r.fitness, 0.0);
+    EXPECT_EQ(r.ticks, 625u);
+    EXPECT_EQ(r.measurement("broken_rule", -1), 0.0);
+  }
 }
 
 }  // namespace
