@@ -80,6 +80,47 @@ void write_best_trials_plot(const std::filesystem::path& run_dir, const std::str
   write_file_atomically(run_dir / "best_trials.svg", stacked_svg(svgs));
 }
 
+void write_rules_plot(const std::filesystem::path& run_dir, const std::string& robot) {
+  const auto file = run_dir / "rules.csv";
+  std::istringstream in(read_file(file));
+  std::string line;
+  std::getline(in, line);  // header
+  PlotSeries kept{"kept every rule on", "#2ca02c", {}};
+  std::array<PlotSeries, 4> broke{PlotSeries{"broke rule 1 (J1)", "#1f77b4", {}},
+                                  PlotSeries{"broke rule 2 (J3)", "#ff7f0e", {}},
+                                  PlotSeries{"broke rule 3 (paws)", "#d62728", {}},
+                                  PlotSeries{"broke rule 4 (lifts)", "#9467bd", {}}};
+  PlotSeries broken_tick{"median tick of a break", "#d62728", {}};
+  PlotSeries ticks{"median episode ticks", "#1f77b4", {}};
+  long first = -1;
+  for (int row = 2; std::getline(in, line); ++row) {
+    long generation = 0;
+    unsigned rules = 0;
+    int episodes = 0, k = 0;
+    std::array<int, 4> b{};
+    double broken_at = 0, length = 0;
+    if (std::sscanf(line.c_str(), "%ld,%u,%d,%d,%d,%d,%d,%d,%lf,%lf", &generation, &rules,
+                    &episodes, &k, &b[0], &b[1], &b[2], &b[3], &broken_at, &length) != 10 ||
+        episodes < 1) {
+      throw InputError(file.string(), "line " + std::to_string(row), "not a rules.csv row", line);
+    }
+    if (first < 0) first = generation;
+    kept.y.push_back(static_cast<double>(k) / episodes);
+    for (std::size_t r = 0; r < 4; ++r) broke[r].y.push_back(static_cast<double>(b[r]) / episodes);
+    broken_tick.y.push_back(broken_at);
+    ticks.y.push_back(length);
+  }
+  if (first < 0) return;  // no generation yet
+  std::vector<PlotSeries> fractions{kept};
+  fractions.insert(fractions.end(), broke.begin(), broke.end());
+  write_file_atomically(
+      run_dir / "rules.svg",
+      stacked_svg({line_plot_svg(robot + ": how each generation's episodes ended", "generation",
+                                 "fraction of the episodes", fractions, 0, first),
+                   line_plot_svg(robot + ": when", "generation", "ticks", {broken_tick, ticks}, 0,
+                                 first)}));
+}
+
 std::vector<esp::GenerationStats> read_generations_csv(const std::filesystem::path& file) {
   std::istringstream in(read_file(file));
   std::string line;
@@ -395,6 +436,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     }
     write_fitness_plot(options.run_dir / "fitness.svg", robot.name, summary.history);
     write_best_trials_plot(options.run_dir, robot.name);
+    if (has_rules) write_rules_plot(options.run_dir, robot.name);
     store_esp_state(esp.state(), checkpoint);
     *checkpoint.add_history() = to_proto(stats);
     checkpoint.set_best_generation(summary.best_generation);

@@ -63,6 +63,10 @@ void write_fitness_plot(const std::filesystem::path& file, const std::string& ro
 // fitness and, where the task reports them, final height, movement commands and feet down (for
 // a task with rules: forward distance, mean trunk height and the rules on).
 void write_best_trials_plot(const std::filesystem::path& run_dir, const std::string& robot);
+// RUN_DIR/rules.svg from RUN_DIR/rules.csv (a task with rules): the fraction of each
+// generation's episodes that kept every rule on or broke each rule, and the median tick of a
+// break and episode length.
+void write_rules_plot(const std::filesystem::path& run_dir, const std::string& robot);
 // Reads a run directory's generations.csv; throws InputError for a malformed file.
 std::vector<esp::GenerationStats> read_generations_csv(const std::filesystem::path& file);
 

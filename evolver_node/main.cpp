@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
   v->add_option("--gait-svg", evaluate.gait_svg, "draw the gait diagram, speed, height and heading drift here");
   std::filesystem::path plot_dir;
   std::string plot_robot = "robot";
-  auto* p = cli.add_subcommand("plot", "redraw RUN_DIR/fitness.svg and best_trials.svg from the run's CSVs");
+  auto* p = cli.add_subcommand(
+      "plot", "redraw RUN_DIR/fitness.svg, best_trials.svg and rules.svg from the run's CSVs");
   p->add_option("--run-dir", plot_dir, "run directory")->required();
   p->add_option("--robot", plot_robot, "robot name for the title");
   try {
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
       if (std::filesystem::exists(plot_dir / "best_trials.csv")) {
         ihu::evolver::write_best_trials_plot(plot_dir, plot_robot);
       }
+      if (std::filesystem::exists(plot_dir / "rules.csv"))
+        ihu::evolver::write_rules_plot(plot_dir, plot_robot);
       return 0;
     }
     return ihu::evolver::run_evaluate(evaluate, std::cout);

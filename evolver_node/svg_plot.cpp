@@ -9,7 +9,7 @@ namespace ihu::evolver {
 
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series,
-                          double x_step) {
+                          double x_step, long x_first) {
   const double width = 640, height = 400, left = 80, right = 20, top = 40, bottom = 50;
   std::size_t n = 0;
   double lo = 0, hi = 0;
@@ -45,7 +45,7 @@ std::string line_plot_svg(const std::string& title, const std::string& x_label,
     if (x_step > 0) {
       std::snprintf(x_text, sizeof x_text, "%.3g", (i + 1) * x_step);
     } else {
-      std::snprintf(x_text, sizeof x_text, "%ld", std::lround(i) + 1);
+      std::snprintf(x_text, sizeof x_text, "%ld", std::lround(i) + x_first);
     }
     svg << "<text x=\"" << left - 6 << "\" y=\"" << py(v) + 4 << "\" text-anchor=\"end\">" << label << "</text>\n"
         << "<line x1=\"" << left << "\" y1=\"" << py(v) << "\" x2=\"" << width - right << "\" y2=\"" << py(v)

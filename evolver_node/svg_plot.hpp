@@ -12,11 +12,11 @@ struct PlotSeries {
   std::vector<double> y;
 };
 
-// Point i of every series at x = i + 1 (generations), or, with x_step > 0, at
-// x = (i + 1) * x_step (a time axis: the end of tick i). 640 x 400.
+// Point i of every series at x = i + x_first (generations from x_first), or, with x_step > 0,
+// at x = (i + 1) * x_step (a time axis: the end of tick i). 640 x 400.
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series,
-                          double x_step = 0);
+                          double x_step = 0, long x_first = 1);
 
 // A gait diagram (640 x 400): one row per foot, a bar wherever it is down; tick i spans
 // [i, i+1) x period_s. `mark_tick` >= 0 draws a red line there (e.g. a broken rule).

@@ -213,6 +213,11 @@ TEST_F(CheckpointTest, RuleSwitchesAreLoggedRescoreTheChampionAndSurviveAResume)
     }
   }
   EXPECT_FALSE(std::getline(lines, row)) << rules;
+  // and its plot, drawn every generation
+  const std::string plot = testing::read_text(run / "rules.svg");
+  EXPECT_NE(plot.find("kept every rule on"), std::string::npos);
+  EXPECT_NE(plot.find("broke rule 4 (lifts)"), std::string::npos);
+  EXPECT_EQ(plot.find("nan"), std::string::npos);
 }
 
 TEST_F(CheckpointTest, DamagedCheckpointIsRefusedAndThePreviousOneStillWorks) {
