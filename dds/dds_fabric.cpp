@@ -5,6 +5,11 @@
 #include <array>
 #include <atomic>
 #include <cstdlib>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -15,10 +20,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <iostream>
-#include <map>
-#include <mutex>
-#include <stdexcept>
 
 #include "dds/serial_executor.hpp"
 #include "dds/translate.hpp"

@@ -3,6 +3,7 @@
 // only dds/translate.cpp converts between the two. Every tick-path message carries
 // (society, evaluation, tick): evaluation 0 means "no evaluation" (start-up announcements).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -78,6 +79,11 @@ struct IhuReady {
 inline constexpr uint32_t kMaxEpisodeTicks = 1000000;
 // The most weights a ChromosomePush carries (idl/society.idl: sequence<double, 8192>).
 inline constexpr int kMaxChromosomeWeights = 8192;
+// The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 64>).
+// The bridge reports one per CONTACT and per JOINT_ANGLE sensor, and 16 at most of its own and
+// the task's (8 and the walk's 7 today), so a robot has at most 48 such sensors.
+inline constexpr std::size_t kMaxMeasurements = 64;
+inline constexpr std::size_t kMaxMeasuredSensors = kMaxMeasurements - 16;
 
 // Evolver -> bridge.
 struct EpisodeStart {

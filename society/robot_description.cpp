@@ -1,5 +1,6 @@
 #include "society/robot_description.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -11,6 +12,7 @@
 
 #include "society/exact_text.hpp"
 #include "society/input_error.hpp"
+#include "society/messages.hpp"
 #include "society/text_proto.hpp"
 
 namespace ihu {
@@ -237,6 +239,17 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
     info.command_step = d.command_step();
     info.role = d.role();
     robot.devices.push_back(info);
+  }
+  const auto measured =
+      std::count_if(robot.devices.begin(), robot.devices.end(), [](const DeviceInfo& d) {
+        return d.type == schema::Device::CONTACT || d.type == schema::Device::JOINT_ANGLE;
+      });
+  if (static_cast<std::size_t>(measured) > kMaxMeasuredSensors) {
+    throw InputError(file, "device",
+                     "more CONTACT and JOINT_ANGLE sensors than the " +
+                         std::to_string(kMaxMeasuredSensors) +
+                         " whose measurements an episode result carries",
+                     std::to_string(measured));
   }
 
   std::set<std::string> pose_names;

@@ -124,6 +124,23 @@ TEST(RobotDescriptionTest, DuplicateDeviceNamesAreRefused) {
   EXPECT_NE(e.find("duplicate"), std::string::npos) << e;
 }
 
+TEST(RobotDescriptionTest, NoMoreMeasuredSensorsThanAResultCarriesMeasurementsFor) {
+  // each JOINT_ANGLE sensor is one measurement of every episode result (64 at most)
+  const auto with_angles = [](int n) {
+    std::string spec = kSpec;
+    for (int i = 1; i < n; ++i) {
+      spec += "device { name: \"angle" + std::to_string(i) +
+              "\" kind: SENSOR type: JOINT_ANGLE joint: \"shoulder\" min: -1 max: 1 resolution: "
+              "0.1 }\n";
+    }
+    return spec;
+  };
+  EXPECT_EQ(load_error(with_angles(48)), "");
+  const std::string e = load_error(with_angles(49));
+  EXPECT_NE(e.find("device"), std::string::npos) << e;
+  EXPECT_NE(e.find("'49'"), std::string::npos) << e;
+}
+
 TEST(RobotDescriptionTest, CompliantContactsNeedBothPositiveFigures) {
   const std::string base = std::string(kSpec);
   EXPECT_EQ(
