@@ -26,13 +26,14 @@ namespace {
 // failed episode instead of wedging or killing the bridge.
 void check_episode(const EpisodeStart& s) {
   const auto finite = [](double v) { return std::isfinite(v); };
-  if (!(s.control_period_s >= 1e-4 && s.control_period_s <= 1.0)) {
-    throw std::invalid_argument("episode control period must be in [1e-4, 1] s, got " +
-                                std::to_string(s.control_period_s));
+  if (!(s.control_period_s >= kMinControlPeriod_s && s.control_period_s <= kMaxControlPeriod_s)) {
+    throw std::invalid_argument(
+        "episode control period must be in [" + std::to_string(kMinControlPeriod_s) + ", " +
+        std::to_string(kMaxControlPeriod_s) + "] s, got " + std::to_string(s.control_period_s));
   }
-  if (s.substeps < 1 || s.substeps > 10000) {
-    throw std::invalid_argument("episode substeps must be in [1, 10000], got " +
-                                std::to_string(s.substeps));
+  if (s.substeps < 1 || s.substeps > kMaxSubsteps) {
+    throw std::invalid_argument("episode substeps must be in [1, " + std::to_string(kMaxSubsteps) +
+                                "], got " + std::to_string(s.substeps));
   }
   if (s.ticks < 1 || s.ticks > kMaxEpisodeTicks) {
     throw std::invalid_argument("episode ticks must be in [1, " + std::to_string(kMaxEpisodeTicks) +

@@ -179,8 +179,10 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     require_episode_ticks(experiment, "command line", "--duration-s");
   }
   if (options.substeps) {
-    if (*options.substeps < 1 || *options.substeps > 10000) {
-      throw InputError("command line", "--substeps", "must be in [1, 10000]", std::to_string(*options.substeps));
+    if (*options.substeps < 1 || *options.substeps > kMaxSubsteps) {
+      throw InputError("command line", "--substeps",
+                       "must be in [1, " + std::to_string(kMaxSubsteps) + "]",
+                       std::to_string(*options.substeps));
     }
     experiment.set_substeps(*options.substeps);
   }

@@ -177,12 +177,6 @@ constexpr const char* kRulesHeader =
     "generation,rules_on,episodes,kept,broke_1,broke_2,broke_3,broke_4,median_broken_tick,"
     "median_ticks\n";
 std::string rules_row(int generation, uint32_t rules, const std::vector<EpisodeResult>& results) {
-  const auto measurement = [](const EpisodeResult& r, const std::string& name) {
-    for (const auto& m : r.measurements) {
-      if (m.name == name) return m.value;
-    }
-    return 0.0;
-  };
   const auto median = [](std::vector<double> v) {
     if (v.empty()) return -1.0;
     std::sort(v.begin(), v.end());
@@ -191,9 +185,9 @@ std::string rules_row(int generation, uint32_t rules, const std::vector<EpisodeR
   std::array<int, 5> broke{};  // [0]: kept
   std::vector<double> broken_ticks, ticks;
   for (const EpisodeResult& r : results) {
-    const int rule = static_cast<int>(measurement(r, "broken_rule"));
+    const int rule = static_cast<int>(r.measurement("broken_rule"));
     ++broke[static_cast<std::size_t>(std::clamp(rule, 0, 4))];
-    if (rule > 0) broken_ticks.push_back(measurement(r, "broken_tick"));
+    if (rule > 0) broken_ticks.push_back(r.measurement("broken_tick"));
     ticks.push_back(r.ticks);
   }
   std::ostringstream row;
@@ -303,7 +297,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       << shape.inputs * shape.hidden << " subpopulations of " << esp.params().subpopulation_size
       << ", " << esp.trials().size() << " trials x " << starts.size() << " episode(s) of "
       << episode_ticks(experiment) << " ticks per generation" << std::endl;
-  if (tasks_have_rules(experiment)) {
+  if (has_rules) {
     out << "evolve: task " << experiment.task().name()
         << ", rules on: " << rules_text(rules_on(experiment, fired)) << " ("
         << experiment.task().rule_switch_size() - fired << " switch(es) to come)";
@@ -325,7 +319,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   const auto champion_now = [&](int generation) {
     schema::Champion c = make_champion(experiment, robot, shape, esp.best_networks(), esp.best_hidden(),
                                        esp.best_fitness(), generation);
-    if (tasks_have_rules(experiment)) c.set_rules(rules_on(experiment, fired));
+    if (has_rules) c.set_rules(rules_on(experiment, fired));
     return c;
   };
 

@@ -59,8 +59,9 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        str(largest.hidden));
     }
   }
-  require_range(file, "control_period_s", e.control_period_s(), 1e-4, 1.0);
-  require_range(file, "substeps", e.substeps(), 1, 10000);
+  require_range(file, "control_period_s", e.control_period_s(), kMinControlPeriod_s,
+                kMaxControlPeriod_s);
+  require_range(file, "substeps", e.substeps(), 1, kMaxSubsteps);
   require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);
   require_episode_ticks(e, file, "task.episode_s");
   if (e.wiring() != "mesh" && e.wiring() != "relay") {

@@ -77,6 +77,10 @@ struct IhuReady {
 // readings) in memory. The evolver refuses longer experiments; a bridge refuses longer
 // episodes.
 inline constexpr uint32_t kMaxEpisodeTicks = 1000000;
+// The control period and physics substeps an episode may ask for (the evolver refuses other
+// experiments, a bridge other requests).
+inline constexpr double kMinControlPeriod_s = 1e-4, kMaxControlPeriod_s = 1.0;
+inline constexpr int kMaxSubsteps = 10000;
 // The most weights a ChromosomePush carries (idl/society.idl: sequence<double, 8192>).
 inline constexpr int kMaxChromosomeWeights = 8192;
 // The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 64>).

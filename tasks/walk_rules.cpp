@@ -18,7 +18,10 @@ std::string range_text(double lo, double hi) {
 }  // namespace
 
 WalkRules::WalkRules(WalkRuleSpec spec, std::vector<std::string> names, unsigned enabled)
-    : spec_(std::move(spec)), names_(std::move(names)), enabled_(enabled & kAllWalkRules) {}
+    : spec_(std::move(spec)), names_(std::move(names)), enabled_(enabled & kAllWalkRules) {
+  paws_ = spec_.front_paws;
+  paws_.insert(paws_.end(), spec_.back_paws.begin(), spec_.back_paws.end());
+}
 
 bool WalkRules::is_front(int device) const {
   return std::find(spec_.front_paws.begin(), spec_.front_paws.end(), device) != spec_.front_paws.end();
@@ -46,15 +49,13 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   angle_rule(2, spec_.j3, spec_.j3_min, spec_.j3_max);
 
   // the paws' debounced states; a lift is a paw going from down to up
-  std::vector<int> paws = spec_.front_paws;
-  paws.insert(paws.end(), spec_.back_paws.begin(), spec_.back_paws.end());
   const bool first = paw_down_.empty();
   if (first) {
     paw_down_.assign(r.size(), -1);
     disagree_.assign(r.size(), 0);
   }
   std::vector<int> lifted;
-  for (int p : paws) {
+  for (int p : paws_) {
     const auto i = static_cast<std::size_t>(p);
     const int reading = down(r[i]) ? 1 : 0;
     if (first) {
@@ -70,7 +71,7 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
 
   if (on(3) && tick >= spec_.settle_ticks) {
     int n = 0;
-    for (int p : paws) n += paw_down_[static_cast<std::size_t>(p)];
+    for (int p : paws_) n += paw_down_[static_cast<std::size_t>(p)];
     if (n < spec_.min_paws_down) {
       fail(3, tick, std::to_string(n) + " paws down, fewer than " + std::to_string(spec_.min_paws_down));
     }

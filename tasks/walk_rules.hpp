@@ -71,6 +71,7 @@ class WalkRules {
   // has disagreed with it in a row
   std::vector<int> paw_down_;
   std::vector<int> disagree_;
+  std::vector<int> paws_;  // front paws, then back paws (front lifts count first)
   std::vector<int> lifts_;
   int waiting_front_ = -1;           // a front paw that lifted, waiting for a back lift
 };
