@@ -4,12 +4,16 @@
      Traps avoided (shared/reference/fastdds.md): explicit reliability and durability on both
      sides; transports pinned to shared memory unless IHU_DDS_PARTICIPANT=ihu_participant_lan;
      unkeyed types (topics are partitioned per society), so max_instances does not bite.
-     The tick-path topics (frame, output) are best-effort with data-sharing when both ends
-     share memory (equal writer and reader depths, as data-sharing wants): reliable costs 2x
+     The tick-path topics (frame, output) are best-effort on one host: reliable costs 2x
      here, and the lockstep protocol recovers a lost sample itself by repeating the tick
      (bridge/bridge_driver.hpp). Across hosts (profile ihu_participant_lan) they are reliable:
      a profile named "<participant profile>_<topic>_<role>" overrides "ihu_<topic>_<role>".
-     The other topics are reliable everywhere. -->
+     The other topics are reliable everywhere.
+     Data-sharing is off on every topic: a reader SIGKILLed inside a data-sharing notification
+     leaves its interprocess mutex locked, and every later write of each writer matched with
+     it blocks for Fast DDS's 1 s lock timeout and throws, until the dead participant's lease
+     (20 s) runs out. The shared-memory transport copes with dead listeners, and it was as fast
+     here (docs/protocol.md, "Faults"; docs/performance.md). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -90,7 +94,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_writer profile_name="ihu_participant_lan_frame_writer">
@@ -111,7 +115,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <data_reader profile_name="ihu_participant_lan_frame_reader">
@@ -133,7 +137,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_writer profile_name="ihu_participant_lan_output_writer">
@@ -154,7 +158,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <data_reader profile_name="ihu_participant_lan_output_reader">

@@ -144,9 +144,28 @@ ihu_stop_children() {
   IHU_SLOT_CMD=() IHU_SLOT_LOG=() IHU_SLOT_NAME=() IHU_SLOT_PID=() IHU_SLOT_START=() IHU_SLOT_QUICK=()
   # a KILLed participant leaves its shared-memory segments behind (here, or one that died
   # during the run)
-  if { [ $killed -eq 1 ] || [ "$IHU_RESTARTS" -gt 0 ]; } && command -v fastdds >/dev/null; then
-    fastdds shm clean >/dev/null 2>&1 || true
+  if [ $killed -eq 1 ] || [ "$IHU_RESTARTS" -gt 0 ]; then
+    ihu_clean_stale_shm
   fi
+}
+
+# ihu_clean_stale_shm: removes the Fast DDS shared-memory files of processes that are gone.
+# `fastdds shm clean` removes only ports whose lock file it can take; the segments, named
+# mutexes and data-sharing pools of participants that were killed stay (about 600 after a
+# full test run). A file that no live process has open or mapped belongs to nobody: a living
+# participant maps its port, the ports it sends to and its data-sharing pools, and holds its
+# lock files open. Safe while other societies run: theirs are mapped.
+ihu_clean_stale_shm() {
+  if command -v fastdds >/dev/null; then fastdds shm clean >/dev/null 2>&1 || true; fi
+  local live f
+  live=$({
+    cat /proc/[0-9]*/maps 2>/dev/null | awk '$6 ~ /^\/dev\/shm\// { print $6 }'
+    find /proc/[0-9]*/fd -lname '/dev/shm/*' -printf '%l\n' 2>/dev/null
+  } | sort -u || true)  # processes end while they are read
+  for f in /dev/shm/fastrtps_* /dev/shm/sem.fastrtps_* /dev/shm/fast_datasharing_*; do
+    [ -e "$f" ] || continue
+    grep -qxF -- "$f" <<<"$live" || rm -f -- "$f"
+  done
 }
 
 # ihu_check_pool NAME: pools name a partition; letters, digits, '_' and '-', 1-32 of them

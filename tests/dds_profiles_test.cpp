@@ -40,14 +40,20 @@ TEST(DdsProfilesTest, TheXmlSetsReliabilityDurabilityHistoryAndTransports) {
   EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(r.history().depth, 64);
 
-  // the tick path: best-effort with data-sharing on one host, reliable across hosts
+  // the tick path: best-effort on one host, reliable across hosts; never data-sharing (a
+  // killed reader poisons its writers)
   ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_frame_writer", w), ReturnCode_t::RETCODE_OK);
   EXPECT_EQ(w.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
-  EXPECT_EQ(w.data_sharing().kind(), fdds::AUTO);
+  EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
   EXPECT_EQ(w.history().depth, 16);
   ASSERT_EQ(sub->get_datareader_qos_from_profile("ihu_output_reader", r), ReturnCode_t::RETCODE_OK);
   EXPECT_EQ(r.reliability().kind, fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(r.data_sharing().kind(), fdds::OFF);
   EXPECT_EQ(r.history().depth, 16);
+  ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_output_writer", w), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
+  ASSERT_EQ(sub->get_datareader_qos_from_profile("ihu_frame_reader", r), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(r.data_sharing().kind(), fdds::OFF);
   ASSERT_EQ(pub->get_datawriter_qos_from_profile("ihu_participant_lan_frame_writer", w), ReturnCode_t::RETCODE_OK);
   EXPECT_EQ(w.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
