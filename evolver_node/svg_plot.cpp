@@ -10,7 +10,9 @@ namespace ihu::evolver {
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series,
                           double x_step, long x_first) {
-  const double width = 640, height = 400, left = 80, right = 20, top = 40, bottom = 50;
+  // a plot area as wide as every other plot's, and a column on its right for the legend
+  const double width = kLinePlotWidth, height = 400, left = 80, right = 20 + kLegendWidth, top = 40,
+               bottom = 50;
   std::size_t n = 0;
   double lo = 0, hi = 0;
   for (const auto& s : series) {
@@ -30,7 +32,7 @@ std::string line_plot_svg(const std::string& title, const std::string& x_label,
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << title
+      << "<text x=\"" << (left + width - right) / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << title
       << "</text>\n";
   // axes with five ticks each
   svg << "<g stroke=\"#444\">\n<line x1=\"" << left << "\" y1=\"" << py(lo) << "\" x2=\"" << width - right
@@ -64,9 +66,9 @@ std::string line_plot_svg(const std::string& title, const std::string& x_label,
       svg << px(static_cast<double>(i)) << "," << py(series[s].y[i]) << " ";
     }
     svg << "\"/>\n";
-    // legend in the lower right corner, clear of rising curves
-    const double ly = height - bottom - 16 * static_cast<double>(series.size() - s) + 2;
-    const double lx = width - right - 170;
+    // legend in its own column, top down: it never hides a curve
+    const double ly = top + 8 + 16 * static_cast<double>(s);
+    const double lx = width - kLegendWidth;
     svg << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 20 << "\" y2=\"" << ly
         << "\" stroke=\"" << series[s].colour << "\" stroke-width=\"2\"/>\n"
         << "<text x=\"" << lx + 26 << "\" y=\"" << ly + 4 << "\">" << series[s].label << "</text>\n";
@@ -176,7 +178,7 @@ std::string contact_diagram_svg(const std::string& title, const std::vector<Cont
 }
 
 std::string stacked_svg(const std::vector<std::string>& panels) {
-  const int width = 640, height = 400;  // line_plot_svg's size
+  const int width = static_cast<int>(kLinePlotWidth), height = 400;  // the widest panel's size
   std::ostringstream svg;
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
       << height * static_cast<int>(panels.size()) << "\">\n";

@@ -12,8 +12,13 @@ struct PlotSeries {
   std::vector<double> y;
 };
 
+// A line plot's plot area is as wide as every other plot's (640 x 400); its legend takes a
+// column on the right.
+inline constexpr double kLegendWidth = 180;
+inline constexpr double kLinePlotWidth = 640 + kLegendWidth;
+
 // Point i of every series at x = i + x_first (generations from x_first), or, with x_step > 0,
-// at x = (i + 1) * x_step (a time axis: the end of tick i). 640 x 400.
+// at x = (i + 1) * x_step (a time axis: the end of tick i). kLinePlotWidth x 400.
 std::string line_plot_svg(const std::string& title, const std::string& x_label,
                           const std::string& y_label, const std::vector<PlotSeries>& series,
                           double x_step = 0, long x_first = 1);
@@ -27,7 +32,8 @@ struct ContactRow {
 std::string contact_diagram_svg(const std::string& title, const std::vector<ContactRow>& rows,
                                 double period_s, long mark_tick = -1);
 
-// Several plots (each a whole SVG of line_plot_svg's size) stacked into one SVG, top to bottom.
+// Several plots (each a whole SVG, 400 high, at most kLinePlotWidth wide) stacked into one
+// SVG, top to bottom.
 std::string stacked_svg(const std::vector<std::string>& panels);
 
 // A top view of a world: its boxes (centre x, y; size x, y; yaw, in m and rad) and a path of
