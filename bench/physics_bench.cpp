@@ -40,7 +40,7 @@ int pattern_run(const std::string& robot_name, int ticks, double period, int sub
   int episodes = 0;
   for (int done = 0; done < ticks; ++episodes) {
     // 400-tick episodes, each in a fresh world as the bridge does
-    ihu::physics::World world(model, placement, {period, substeps});
+    ihu::physics::World world(model, placement, {period, substeps, {}});
     for (int t = 0; t < 400 && done < ticks; ++t, ++done) {
       for (std::size_t i = 0; i < commands.size(); ++i) {
         commands[i] = robot.devices[i].kind == ihu::DeviceKind::kActuator ? (t < 4 ? 1 : (t / 20 + static_cast<int>(i)) % 3 - 1) : 0;
@@ -82,7 +82,7 @@ int champion_run(const std::filesystem::path& file, int episodes, int rounds) {
   for (int round = 0; round < rounds; ++round) {
     auto t0 = Clock::now();
     for (int e = 0; e < episodes; ++e) {
-      ihu::physics::World world(model, placement, {episode.control_period_s, substeps});
+      ihu::physics::World world(model, placement, {episode.control_period_s, substeps, episode.physics});
       for (uint32_t t = 0; t < episode.ticks; ++t) {
         world.command(hold);
         world.step();

@@ -35,6 +35,24 @@ void check_episode(const EpisodeStart& s) {
     throw std::invalid_argument("episode substeps must be in [1, " + std::to_string(kMaxSubsteps) +
                                 "], got " + std::to_string(s.substeps));
   }
+  const PhysicsSettings& p = s.physics;
+  if (p.solver_iterations < 1 || p.solver_iterations > kMaxSolverIterations) {
+    throw std::invalid_argument("episode solver iterations must be in [1, " +
+                                std::to_string(kMaxSolverIterations) + "], got " +
+                                std::to_string(p.solver_iterations));
+  }
+  if (!(p.solver_residual_threshold >= 0 && p.solver_residual_threshold <= kMaxSolverResidualThreshold)) {
+    throw std::invalid_argument("episode solver residual threshold must be in [0, " +
+                                std::to_string(kMaxSolverResidualThreshold) + "], got " +
+                                std::to_string(p.solver_residual_threshold));
+  }
+  if (!(p.contact_erp >= 0 && p.contact_erp <= 1)) {
+    throw std::invalid_argument("episode contact ERP must be in [0, 1], got " + std::to_string(p.contact_erp));
+  }
+  if (!(p.collision_margin_m >= 0 && p.collision_margin_m <= kMaxCollisionMargin_m)) {
+    throw std::invalid_argument("episode collision margin must be in [0, " + std::to_string(kMaxCollisionMargin_m) +
+                                "] m, got " + std::to_string(p.collision_margin_m));
+  }
   if (s.ticks < 1 || s.ticks > kMaxEpisodeTicks) {
     throw std::invalid_argument("episode ticks must be in [1, " + std::to_string(kMaxEpisodeTicks) +
                                 "], got " + std::to_string(s.ticks));

@@ -145,6 +145,10 @@ ihu_dds::EpisodeStart to_dds(const EpisodeStart& m) {
   d.ticks(m.ticks);
   d.control_period_s(m.control_period_s);
   d.substeps(static_cast<uint32_t>(m.substeps));
+  d.physics().solver_iterations(static_cast<uint32_t>(m.physics.solver_iterations));
+  d.physics().solver_residual_threshold(m.physics.solver_residual_threshold);
+  d.physics().contact_erp(m.physics.contact_erp);
+  d.physics().collision_margin_m(m.physics.collision_margin_m);
   d.pose(bounded(m.pose, 48));
   d.place(m.place);
   d.x_m(m.x_m);
@@ -166,6 +170,12 @@ EpisodeStart from_dds(const ihu_dds::EpisodeStart& d) {
   m.ticks = d.ticks();
   m.control_period_s = d.control_period_s();
   m.substeps = static_cast<int>(d.substeps());
+  // an out-of-range count stays out of range (check_episode refuses it), never wraps negative
+  m.physics.solver_iterations =
+      static_cast<int>(std::min<uint32_t>(d.physics().solver_iterations(), kMaxSolverIterations + 1));
+  m.physics.solver_residual_threshold = d.physics().solver_residual_threshold();
+  m.physics.contact_erp = d.physics().contact_erp();
+  m.physics.collision_margin_m = d.physics().collision_margin_m();
   m.pose = d.pose().to_string();
   m.place = d.place();
   m.x_m = d.x_m();

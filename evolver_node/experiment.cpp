@@ -107,6 +107,13 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
   require_range(file, "control_period_s", e.control_period_s(), kMinControlPeriod_s,
                 kMaxControlPeriod_s);
   require_range(file, "substeps", e.substeps(), 1, kMaxSubsteps);
+  require_range(file, "physics.solver_iterations", e.physics().solver_iterations(), 1,
+                kMaxSolverIterations);
+  require_range(file, "physics.solver_residual_threshold", e.physics().solver_residual_threshold(),
+                0.0, kMaxSolverResidualThreshold);
+  require_range(file, "physics.contact_erp", e.physics().contact_erp(), 0.0, 1.0);
+  require_range(file, "physics.collision_margin_m", e.physics().collision_margin_m(), 0.0,
+                kMaxCollisionMargin_m);
   require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);
   require_episode_ticks(e, file, "task.episode_s");
   if (e.wiring() != "mesh" && e.wiring() != "relay") {
@@ -335,6 +342,15 @@ void require_episode_ticks(const schema::Experiment& e, const std::string& file,
   }
 }
 
+PhysicsSettings physics_settings(const schema::Experiment& e) {
+  PhysicsSettings p;
+  p.solver_iterations = e.physics().solver_iterations();
+  p.solver_residual_threshold = e.physics().solver_residual_threshold();
+  p.contact_erp = e.physics().contact_erp();
+  p.collision_margin_m = e.physics().collision_margin_m();
+  return p;
+}
+
 namespace {
 
 // An episode of the experiment from the robot's default pose.
@@ -345,6 +361,7 @@ EpisodeStart base_start(const schema::Experiment& e, const RobotDescription& rob
   base.ticks = episode_ticks(e);
   base.control_period_s = e.control_period_s();
   base.substeps = e.substeps();
+  base.physics = physics_settings(e);
   base.pose = robot.default_pose_name();
   base.rules = rules_on(e, 0);
   base.contact_debounce_ticks = static_cast<uint32_t>(e.task().contact_debounce_ticks());

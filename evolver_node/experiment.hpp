@@ -39,6 +39,8 @@ NetworkShape network_shape(const schema::Experiment& e, const RobotDescription& 
 // (seeded with the experiment's seed).
 std::unique_ptr<optimizer::Optimizer> make_optimizer(const schema::Experiment& e, const NetworkShape& shape);
 uint32_t episode_ticks(const schema::Experiment& e);
+// The experiment's physics block (its defaults where unset), as every episode carries it.
+PhysicsSettings physics_settings(const schema::Experiment& e);
 // InputError(file, field, ...) unless the episode is 1..kMaxEpisodeTicks control periods.
 void require_episode_ticks(const schema::Experiment& e, const std::string& file,
                            const std::string& field);

@@ -22,7 +22,7 @@ void PhysicsBridge::begin_episode(const EpisodeStart& start) {
   // a fresh world per episode: a reset is bit-identical by construction
   world_.reset();
   world_ = std::make_unique<World>(model_, placement,
-                                   WorldSettings{start.control_period_s, start.substeps});
+                                   WorldSettings{start.control_period_s, start.substeps, start.physics});
 }
 
 void PhysicsBridge::read_devices(std::vector<double>& raw) { world_->read_devices(raw); }

@@ -28,14 +28,12 @@ namespace ihu::physics {
 namespace {
 
 constexpr double kGravity_m_s2 = 9.81;
-constexpr double kCollisionMargin_m = 0.0005;
 // a manifold point this close or closer counts as touching
 constexpr double kContactDistance_m = 0.001;
 // position servos close the error with this time constant (at least one substep)
 constexpr double kServoTimeConstant_s = 0.02;
 // an actuator without max_effort: strong enough for any robot here, N m or N
 constexpr double kUnlimitedEffort = 1000;
-constexpr int kSolverIterations = 10;
 
 // user indices of the static collision objects
 constexpr int kGroundTag = 1;
@@ -143,9 +141,13 @@ World::Impl::Impl(std::shared_ptr<const RobotModel> m, const Placement& placemen
   world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                      solver.get(), config.get());
   world->setGravity(btVector3(0, 0, -kGravity_m_s2));
+  btContactSolverInfo& solver_info = world->getSolverInfo();
+  solver_info.m_numIterations = settings.engine.solver_iterations;
+  solver_info.m_leastSquaresResidualThreshold =
+      static_cast<btScalar>(settings.engine.solver_residual_threshold);
+  solver_info.m_erp2 = static_cast<btScalar>(settings.engine.contact_erp);
   // warm-start the joint motors too: without it a robot at rest creeps ~7x faster
-  world->getSolverInfo().m_numIterations = kSolverIterations;
-  world->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+  solver_info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
 
   // ground plane z = 0 and the boxes, all sharing the world's friction
   const schema::World& spec = model->robot().spec.world();
@@ -182,7 +184,7 @@ World::Impl::~Impl() {
 void World::Impl::add_static_box(const btVector3& half_extents_m, const btTransform& pose,
                                  double friction) {
   shapes.push_back(std::make_unique<btBoxShape>(half_extents_m));
-  shapes.back()->setMargin(kCollisionMargin_m);
+  shapes.back()->setMargin(settings.engine.collision_margin_m);
   statics.push_back(std::make_unique<btRigidBody>(0, nullptr, shapes.back().get()));
   statics.back()->setWorldTransform(pose);
   statics.back()->setFriction(friction);
@@ -209,7 +211,7 @@ btCollisionShape* World::Impl::make_shape(const LinkModel& link) {
         break;
     }
     if (s.kind != ShapeKind::kSphere) {  // a sphere's margin is its radius
-      shapes.back()->setMargin(kCollisionMargin_m);
+      shapes.back()->setMargin(settings.engine.collision_margin_m);
     }
     primitives.push_back(shapes.back().get());
   }
@@ -221,7 +223,7 @@ btCollisionShape* World::Impl::make_shape(const LinkModel& link) {
   for (std::size_t i = 0; i < primitives.size(); ++i) {
     compound->addChildShape(link.shapes[i].in_com, primitives[i]);
   }
-  compound->setMargin(kCollisionMargin_m);
+  compound->setMargin(settings.engine.collision_margin_m);
   shapes.push_back(std::move(compound));
   return shapes.back().get();
 }

@@ -8,13 +8,18 @@
 #include <memory>
 #include <vector>
 
+#include "society/messages.hpp"
 #include "society/robot_description.hpp"
 
 namespace ihu::physics {
 
+// How Bullet integrates a world. The defaults are the settings every experiment ran on until
+// issue 20's convergence study (docs/performance.md, "Physics settings"); an experiment picks
+// others in its `substeps` and `physics` block (idl/experiment.proto PhysicsConfig).
 struct WorldSettings {
   double control_period_s = 0.032;  // one tick
   int substeps = 16;                // Bullet steps per tick (fixed step = period / substeps)
+  PhysicsSettings engine;           // solver and contacts (society/messages.hpp)
 };
 
 // Where the robot starts: a named pose, optionally moved to (x, y, yaw) on the ground.

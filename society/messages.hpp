@@ -89,6 +89,20 @@ inline constexpr int kMaxChromosomeWeights = 8192;
 inline constexpr std::size_t kMaxMeasurements = 64;
 inline constexpr std::size_t kMaxMeasuredSensors = kMaxMeasurements - 16;
 
+// How a simulating bridge integrates an episode (idl/experiment.proto PhysicsConfig, whose
+// defaults these are); a bridge to real hardware ignores it. The limits are what the evolver
+// and a bridge accept.
+struct PhysicsSettings {
+  int solver_iterations = 10;             // sequential-impulse iterations per physics step
+  // a step's iterations stop once the squared residual of one is at most this (0: never)
+  double solver_residual_threshold = 0;
+  double contact_erp = 0.2;               // share of a contact's penetration corrected per step
+  double collision_margin_m = 0.0005;     // margin around box and cylinder shapes
+};
+inline constexpr int kMaxSolverIterations = 1000;
+inline constexpr double kMaxSolverResidualThreshold = 1.0;
+inline constexpr double kMaxCollisionMargin_m = 0.1;
+
 // Evolver -> bridge.
 struct EpisodeStart {
   uint32_t society = 0;
@@ -98,6 +112,7 @@ struct EpisodeStart {
   uint32_t ticks = 0;
   double control_period_s = 0.032;
   int substeps = 16;
+  PhysicsSettings physics;
   std::string pose;
   bool place = false;  // override the pose's position
   double x_m = 0;

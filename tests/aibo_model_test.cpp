@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/scripted_motion.hpp"
 #include "physics_node/robot_model.hpp"
 #include "physics_node/world.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 // ref 6.3: J1-plane height in Sony's stand, front 0.1437 m / rear 0.1481 m, mean 0.146 m
 constexpr double kStandTrunkHeight_m = 0.146;
 // the project's control timing: 0.032 s ticks of 16 substeps (2 ms)
-const WorldSettings kSettings{0.032, 16};
+const WorldSettings kSettings{0.032, 16, {}};
 
 const RobotDescription& aibo() {
   static const RobotDescription robot = load_robot(default_robots_root(), "aibo_ers7");
@@ -344,52 +345,19 @@ TEST(AiboModel, EpisodeRepeatsBitIdentically) {
               differing, b1.back().x_m, b1.back().y_m, b1.back().z_m);
 }
 
-// Steps every servo toward `pose` at the paper's one command step per tick (+1 / -1 / hold on
-// each actuator's target), from the world's current state, for `ticks` ticks.
-void step_toward(World& world, const schema::Pose& pose, int ticks) {
-  const auto& devices = aibo().devices;
-  std::vector<double> goal(devices.size(), NAN);  // each actuator's angle in `pose`
-  for (std::size_t i = 0; i < devices.size(); ++i) {
-    for (const auto& j : pose.joint()) {
-      if (devices[i].kind == DeviceKind::kActuator && j.joint() == aibo().spec.device(static_cast<int>(i)).joint()) {
-        goal[i] = j.position_rad();
-      }
-    }
-  }
-  std::vector<double> raw;
-  std::vector<int> commands(devices.size(), 0);
-  for (int t = 0; t < ticks; ++t) {
-    world.read_devices(raw);
-    for (std::size_t i = 0; i < devices.size(); ++i) {
-      const double half_step = 0.5 * devices[i].command_step;
-      // NaN (sensors, joints the pose leaves out) compares false both ways: hold
-      commands[i] = raw[i] < goal[i] - half_step ? 1 : (raw[i] > goal[i] + half_step ? -1 : 0);
-    }
-    world.command(commands);
-    world.step();
-  }
-}
-
 // The stand-up task is reachable with the paper's actuation: from the lying pose, every servo
 // stepping straight toward Sony's stand angles brings the trunk up onto four paws within the
 // task's 10 s (313 ticks). A controller that gets there exists, so a crouch is not the model's
 // ceiling.
 TEST(AiboModel, ScriptedStandUpFromLying) {
-  Placement placement;
-  placement.pose = &aibo().pose("lying");
-  World world(aibo_model(), placement, kSettings);
-  step_toward(world, aibo().pose("lying"), 30);  // settle
-  step_toward(world, aibo().pose("stand"), 283);
-  const BaseState b = world.base();
-  std::vector<double> raw;
-  world.read_devices(raw);
+  const scripted::StandUpOutcome up = scripted::scripted_stand_up(aibo(), aibo_model(), kSettings);
+  const BaseState& b = up.base;
   std::printf("scripted stand-up after %.3f s: trunk z %.4f m (stand %.3f), roll %.4f pitch %.4f "
-              "rad; paws lf %g rf %g lh %g rh %g\n", world.time_s(), b.z_m, kStandTrunkHeight_m,
-              b.roll_rad, b.pitch_rad, reading(raw, "lf_paw"), reading(raw, "rf_paw"),
-              reading(raw, "lh_paw"), reading(raw, "rh_paw"));
+              "rad; paws lf %d rf %d lh %d rh %d\n", up.seconds, b.z_m, kStandTrunkHeight_m,
+              b.roll_rad, b.pitch_rad, up.paws[0], up.paws[1], up.paws[2], up.paws[3]);
   EXPECT_GE(b.z_m, 0.9 * kStandTrunkHeight_m);
-  for (const char* paw : {"lf_paw", "rf_paw", "lh_paw", "rh_paw"}) {
-    EXPECT_EQ(reading(raw, paw), 1.0) << paw;
+  for (std::size_t p = 0; p < up.paws.size(); ++p) {
+    EXPECT_EQ(up.paws[p], 1) << "paw " << p << " (lf, rf, lh, rh)";
   }
 }
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
 #include <filesystem>
 
 #include "evolver_node/checkpoint.hpp"
@@ -202,6 +205,26 @@ TEST(ExperimentTest, BadRuleSwitchesAreNamed) {
   still.experiment.mutable_task()->set_contact_debounce_ticks(2);
   EXPECT_NE(message(still.experiment, still.robot).find("judges no contacts"), std::string::npos)
       << message(still.experiment, still.robot);
+  // the physics block: every field checked and named, and carried by every episode
+  for (const auto& [field, damage] :
+       std::vector<std::pair<std::string, std::function<void(schema::PhysicsConfig&)>>>{
+           {"physics.solver_iterations", [](schema::PhysicsConfig& p) { p.set_solver_iterations(0); }},
+           {"physics.solver_residual_threshold",
+            [](schema::PhysicsConfig& p) { p.set_solver_residual_threshold(std::nan("")); }},
+           {"physics.contact_erp", [](schema::PhysicsConfig& p) { p.set_contact_erp(-0.1); }},
+           {"physics.collision_margin_m", [](schema::PhysicsConfig& p) { p.set_collision_margin_m(1.0); }}}) {
+    e = walk;
+    damage(*e.mutable_physics());
+    EXPECT_NE(message(e, aibo).find(field), std::string::npos) << message(e, aibo);
+  }
+  EXPECT_EQ(episode_starts(walk, aibo).at(0).physics.solver_iterations, 10);  // the old settings by default
+  EXPECT_EQ(episode_starts(walk, aibo).at(0).physics.collision_margin_m, 0.0005);
+  e = walk;
+  e.mutable_physics()->set_solver_iterations(5);
+  e.mutable_physics()->set_contact_erp(0.3);
+  EXPECT_EQ(message(e, aibo), "accepted");
+  EXPECT_EQ(episode_starts(e, aibo).at(0).physics.solver_iterations, 5);
+  EXPECT_EQ(episode_starts(e, aibo).at(0).physics.contact_erp, 0.3);
   // the walk on a robot without gait roles
   Loaded two;
   schema::Experiment w = two.experiment;

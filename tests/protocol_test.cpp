@@ -117,6 +117,11 @@ TEST(ProtocolTest, AnEpisodeRequestBeyondTheLimitsIsAnsweredAsFailedAndTheBridge
   const Bad bad[] = {
       {"ticks", [](EpisodeStart& s) { s.ticks = 4294967295u; }},  // 137 GB of trajectory
       {"substeps", [](EpisodeStart& s) { s.substeps = 2000000000; }},
+      {"solver iterations", [](EpisodeStart& s) { s.physics.solver_iterations = 0; }},
+      {"solver residual threshold",
+       [](EpisodeStart& s) { s.physics.solver_residual_threshold = std::numeric_limits<double>::quiet_NaN(); }},
+      {"contact ERP", [](EpisodeStart& s) { s.physics.contact_erp = 1.5; }},
+      {"collision margin", [](EpisodeStart& s) { s.physics.collision_margin_m = -0.001; }},
       {"control period",
        [](EpisodeStart& s) { s.control_period_s = std::numeric_limits<double>::infinity(); }},
       {"start position", [](EpisodeStart& s) {
@@ -138,6 +143,24 @@ TEST(ProtocolTest, AnEpisodeRequestBeyondTheLimitsIsAnsweredAsFailedAndTheBridge
   const EpisodeResult good = farm.run({f.request}).front();
   EXPECT_TRUE(good.ok) << good.error;
   EXPECT_EQ(good.ticks, 60u);
+}
+
+// The episode's physics settings reach the bridge's world: the same settings give the same
+// trajectory, other solver settings another.
+TEST(ProtocolTest, TheEpisodesPhysicsSettingsReachTheWorld) {
+  Fixture f;
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, f.robot, Wiring::kRelay, 0);
+  evolver::Farm farm(bus, {f.robot.name});
+  farm.wait_for_societies(1);
+  evolver::EvaluationRequest fewer = f.request;
+  fewer.episode.physics.solver_iterations = 2;
+  fewer.episode.physics.contact_erp = 0.8;
+  const auto results = farm.run({f.request, fewer, f.request, fewer});
+  ASSERT_EQ(results.size(), 4u);
+  EXPECT_EQ(results[0].trajectory_digest, results[2].trajectory_digest);
+  EXPECT_EQ(results[1].trajectory_digest, results[3].trajectory_digest);
+  EXPECT_NE(results[0].trajectory_digest, results[1].trajectory_digest);
 }
 
 TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {

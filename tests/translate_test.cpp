@@ -32,6 +32,10 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   m.ticks = 625;
   m.control_period_s = 0.032;
   m.substeps = 16;
+  m.physics.solver_iterations = 7;
+  m.physics.solver_residual_threshold = 1e-9;
+  m.physics.contact_erp = 0.35;
+  m.physics.collision_margin_m = 0.002;
   m.pose = "stand";
   m.place = true;
   m.x_m = 0.25;
@@ -49,6 +53,10 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   EXPECT_EQ(back.ticks, m.ticks);
   EXPECT_EQ(back.control_period_s, m.control_period_s);
   EXPECT_EQ(back.substeps, m.substeps);
+  EXPECT_EQ(back.physics.solver_iterations, m.physics.solver_iterations);
+  EXPECT_EQ(back.physics.solver_residual_threshold, m.physics.solver_residual_threshold);
+  EXPECT_EQ(back.physics.contact_erp, m.physics.contact_erp);
+  EXPECT_EQ(back.physics.collision_margin_m, m.physics.collision_margin_m);
   EXPECT_EQ(back.pose, m.pose);
   EXPECT_EQ(back.place, m.place);
   EXPECT_EQ(back.x_m, m.x_m);

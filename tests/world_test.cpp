@@ -21,7 +21,7 @@ namespace ihu::physics {
 namespace {
 
 // the two-wheeled experiment's timing: 0.05 s ticks of 10 substeps
-const WorldSettings kExperiment{0.05, 10};
+const WorldSettings kExperiment{0.05, 10, {}};
 
 const RobotDescription& two_wheeled() {
   static const RobotDescription robot = load_robot(default_robots_root(), "two_wheeled");
@@ -366,7 +366,7 @@ TEST_F(TempRobots, JointedRobotServosSensesContactAndGravity) {
 
   Placement p;
   p.pose = &robot.pose("start");
-  World world(model, p, WorldSettings{0.02, 4});
+  World world(model, p, WorldSettings{0.02, 4, {}});
   EXPECT_NEAR(world.base().z_m, 0.02, 1e-12);
   EXPECT_NEAR(world.base().yaw_rad, 0, 1e-12);
   std::vector<double> raw;
@@ -414,7 +414,7 @@ TEST_F(TempRobots, FallingRobotFeelsNoGravity) {
   high.set_z_m(2.0);
   Placement p;
   p.pose = &high;
-  World world(build_robot_model(robot), p, WorldSettings{0.02, 4});
+  World world(build_robot_model(robot), p, WorldSettings{0.02, 4, {}});
   run(world, 5);  // 0.1 s of free fall
   std::vector<double> raw;
   world.read_devices(raw);

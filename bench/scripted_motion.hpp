@@ -1,0 +1,101 @@
+#pragma once
+// Scripted motions of the Aibo ERS-7 in its Bullet world, no networks, no society: the physics
+// checks of the model (bench/crawl_bench, bench/physics_study, tests/aibo_model_test). A
+// script steps every servo target 0.05 rad per 32 ms tick, the paper's actuation.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "physics_node/world.hpp"
+#include "society/robot_description.hpp"
+#include "tasks/walk_rules.hpp"
+
+namespace ihu::scripted {
+
+// A world with the robot placed in Sony's stand.
+physics::World stand_world(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+                           const physics::WorldSettings& settings);
+
+// Steps every servo toward `pose` at one command step per tick (+1 / -1 / hold on each
+// actuator's target, whichever brings its target nearest the pose's angle), from the world's
+// current state, for `ticks` ticks.
+void step_toward(physics::World& world, const RobotDescription& robot, const schema::Pose& pose, int ticks);
+
+// The scripted stand-up: from the lying pose, 30 ticks holding it to settle, then every servo
+// stepping straight toward Sony's stand angles for 283 ticks (10 s in all).
+struct StandUpOutcome {
+  physics::BaseState base;       // at the end
+  std::array<int, 4> paws{};     // lf, rf, lh, rh paw switches at the end
+  double seconds = 0;
+};
+StandUpOutcome scripted_stand_up(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+                                 const physics::WorldSettings& settings);
+
+// The walk's scripted crawls (bench/crawl_bench.cpp's comment: the lateral sequence LF, RH, RF,
+// LH with J1 ramps and a half-sine knee bend, or paw paths in the trunk frame).
+// The Cartesian crawl: every paw follows a path in the trunk frame about a place `height_m`
+// below its shoulder (J1's pivot) and `front_x_m` / `rear_x_m` ahead of it, as wide as in the
+// stand (moved there from the stand over the first --grow-cycles); in stance straight back by
+// `stride_m` at an even pace and a fixed height, in swing forward along a half sine `lift_m` high.
+// The trunk shifts over the three supporting paws by moving every paw the other way: back by
+// `shift_x_m` while a front leg swings and forward while a hind leg does, sideways by `shift_y_m`
+// away from the swinging side. The joint goals are those paths solved through the legs' kinematics.
+struct Cartesian {
+  double stride_m = 0.04;
+  double lift_m = 0.02;
+  double shift_x_m = 0.01, shift_y_m = 0.01;
+  // about the stand's: its paws are 131 mm (front) / 136 mm (hind) below the shoulders, 26 mm
+  // ahead of the front ones and 19 mm behind the hind ones (the URDF's kinematics)
+  double height_m = 0.131;
+  double front_x_m = 0.026, rear_x_m = -0.019;
+};
+
+struct Crawl {
+  double cycle_s = 3;
+  double swing = 0.2;
+  double front_back = -0.3, front_front = 0.1;  // front J1 at the end of stance / of swing
+  double rear_front = -0.5, rear_back = 0.05;   // rear J1 at the end of swing / of stance
+  double lift = 0.3;
+  // the trunk shifted over the support triangle: `sway` (rad of J2, abduction) moves it away
+  // from the side whose leg swings, `surge` (rad of J1 on every leg) moves it back while a
+  // front leg swings and forward while a hind leg does
+  double sway = 0;
+  double surge = 0;
+  double grow_cycles = 2;  // cycles over which the stride grows from the stand (0: at once)
+  double start_phase = 0;  // where in the cycle the gait clock starts
+  // --cartesian: paw paths in the trunk frame, solved for joint angles (Cartesian below); the
+  // J1 ranges, lift, sway and surge above are then unused
+  bool cartesian = false;
+  Cartesian paths;
+  int paw_debounce_ticks = 1;  // the rules' paw-switch debounce (tasks/walk_rules.hpp)
+};
+
+using Point = std::array<double, 2>;
+
+// Signed distance (m) from `p` to the boundary of the convex hull of `support` (the paws down),
+// positive inside: the static stability margin of a centre of mass over those paws. Fewer than
+// three paws give no area: minus the distance to the nearest paw or segment.
+double support_margin(std::vector<Point> support, const Point& p);
+
+struct CrawlOutcome {
+  double forward_m = 0, seconds = 0, mean_height_m = 0;
+  std::optional<tasks::RuleBreak> broken;
+  std::size_t lifts = 0;
+  std::size_t steps = 0;  // servo steps commanded (0.05 rad each)
+};
+
+// One crawl from Sony's stand for `seconds`, judged by the walk's four rules (it stops at the
+// first broken one); `trace` prints every tick's paws, height, tilt and support margin.
+CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+                       const Crawl& c, double seconds, const physics::WorldSettings& settings, bool trace = false);
+
+// crawl_bench --scan's grids about `c` (its other fields kept): 1,728 joint-ramp crawls (cycles
+// 1.6-4.8 s, strides 0.3-0.7 rad, front and rear J1 offsets, knee bends 0.2 and 0.4 rad, sway 0,
+// 0.1, 0.2 rad, surge 0 and 0.1 rad), and 1,296 Cartesian ones (docs/walk.md)
+std::vector<Crawl> joint_ramp_scan(const Crawl& c);
+std::vector<Crawl> cartesian_scan(const Crawl& c);
+
+}  // namespace ihu::scripted
