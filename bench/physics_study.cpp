@@ -19,6 +19,10 @@
 //   physics_study --crawl-scan [--variants old,dt1,...]
 //       the scripted crawls as an ensemble (crawl_scan below says why): crawl_bench --scan's
 //       1,728 joint-ramp crawls on the rigid and compliant paws, per variant
+//   physics_study --landscape [--variants old,dt4,...] [--episodes 40]
+//       the fitness landscape the optimiser sees: the teams of --throughput, each evaluated
+//       under every variant; mean and best fitness, Spearman's rank correlation with the first
+//       variant, and the teams whose fitness stays within 1 % of it
 //   physics_study --build-cost
 //       microseconds to build an Aibo world, against an episode's stepping: whether reusing a
 //       world between episodes could pay
@@ -269,17 +273,18 @@ int study(const std::vector<Variant>& variants) {
   return 0;
 }
 
-// Episodes per second on one core: the first generation's trials of each experiment under
-// each variant, alternating in rounds.
-int throughput(const std::vector<Variant>& variants, int episodes, int rounds) {
+struct Workload {
+  std::string name;
+  ihu::schema::Experiment experiment;
+  ihu::RobotDescription robot;
+  std::vector<ihu::evolver::EvaluationRequest> requests;
+};
+
+// The stand, stand-up and walk experiments, each with `episodes` teams: its optimiser's first
+// generation's trials (seeded), from the experiment's start.
+std::vector<Workload> make_workloads(int episodes) {
   const auto root = ihu::default_robots_root();
   const std::filesystem::path experiments = root.parent_path() / "experiments";
-  struct Workload {
-    std::string name;
-    ihu::schema::Experiment experiment;
-    ihu::RobotDescription robot;
-    std::vector<ihu::evolver::EvaluationRequest> requests;
-  };
   std::vector<Workload> workloads;
   for (const char* name : {"aibo_stand", "aibo_stand_up", "aibo_walk"}) {
     Workload w;
@@ -302,25 +307,97 @@ int throughput(const std::vector<Variant>& variants, int episodes, int rounds) {
     }
     workloads.push_back(std::move(w));
   }
+  return workloads;
+}
+
+// Runs every request of `w` under `v`'s physics in one in-process society.
+std::vector<ihu::EpisodeResult> run_workload(const Workload& w, const Variant& v) {
+  ihu::InProcessBus bus;
+  ihu::evolver::InProcessSociety society(bus, w.robot, ihu::parse_wiring(w.experiment.wiring(), "wiring"), 0);
+  ihu::evolver::Farm farm(bus, ihu::evolver::FarmOptions{w.robot.name});
+  farm.wait_for_societies(1);
+  std::vector<ihu::evolver::EvaluationRequest> requests = w.requests;
+  for (auto& r : requests) {
+    r.episode.substeps = v.substeps;
+    r.episode.physics = v.engine;
+  }
+  return farm.run(requests);
+}
+
+// Spearman's rank correlation of two equally long samples (ties get their mean rank).
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ranks = [](const std::vector<double>& x) {
+    std::vector<std::size_t> order(x.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return x[i] < x[j]; });
+    std::vector<double> r(x.size());
+    for (std::size_t i = 0; i < order.size();) {
+      std::size_t j = i;
+      while (j + 1 < order.size() && x[order[j + 1]] == x[order[i]]) ++j;
+      for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j);
+      i = j + 1;
+    }
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    ma += ra[i] / n;
+    mb += rb[i] / n;
+  }
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 1.0;
+}
+
+// The fitness landscape the optimiser sees: the same teams' fitness under every variant,
+// against the first: mean, rank correlation, and the share within 1 % (or 1e-4) of it.
+int landscape(const std::vector<Variant>& variants, int episodes) {
+  const std::vector<Workload> workloads = make_workloads(episodes);
+  std::printf("| experiment | setting | mean fitness | best | rank correlation with %s | teams within 1 %% of %s |\n"
+              "|---|---|---|---|---|---|\n",
+              variants.front().name.c_str(), variants.front().name.c_str());
+  std::fflush(stdout);
+  for (const Workload& w : workloads) {
+    std::vector<double> reference;
+    for (const Variant& v : variants) {
+      std::vector<double> fitness;
+      for (const auto& r : run_workload(w, v)) fitness.push_back(r.fitness);
+      if (reference.empty()) reference = fitness;
+      double mean = 0;
+      int close = 0;
+      for (std::size_t i = 0; i < fitness.size(); ++i) {
+        mean += fitness[i] / static_cast<double>(fitness.size());
+        close += std::abs(fitness[i] - reference[i]) <= std::max(0.01 * std::abs(reference[i]), 1e-4) ? 1 : 0;
+      }
+      std::printf("| %s | %s | %.5f | %.5f | %.3f | %d of %zu |\n", w.name.c_str(), v.name.c_str(), mean,
+                  *std::max_element(fitness.begin(), fitness.end()), rank_correlation(reference, fitness), close,
+                  fitness.size());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+// Episodes per second on one core: the first generation's trials of each experiment under
+// each variant, alternating in rounds.
+int throughput(const std::vector<Variant>& variants, int episodes, int rounds) {
+  std::vector<Workload> workloads = make_workloads(episodes);
   // seconds per workload and variant, summed over the rounds
   std::map<std::pair<std::string, std::string>, std::vector<double>> rate;
   for (int round = 0; round < rounds; ++round) {
-    for (Workload& w : workloads) {
-      ihu::InProcessBus bus;
-      ihu::evolver::InProcessSociety society(bus, w.robot, ihu::parse_wiring(w.experiment.wiring(), "wiring"), 0);
-      ihu::evolver::Farm farm(bus, ihu::evolver::FarmOptions{w.robot.name});
-      farm.wait_for_societies(1);
+    for (const Workload& w : workloads) {
       for (std::size_t k = 0; k < variants.size(); ++k) {
         // alternate which variant goes first
         const Variant& v = variants[(k + static_cast<std::size_t>(round)) % variants.size()];
-        std::vector<ihu::evolver::EvaluationRequest> requests = w.requests;
-        for (auto& r : requests) {
-          r.episode.substeps = v.substeps;
-          r.episode.physics = v.engine;
-        }
         const auto t0 = Clock::now();
-        farm.run(requests);
-        rate[{w.name, v.name}].push_back(static_cast<double>(requests.size()) / seconds_since(t0));
+        const auto results = run_workload(w, v);
+        rate[{w.name, v.name}].push_back(static_cast<double>(results.size()) / seconds_since(t0));
       }
     }
   }
@@ -453,14 +530,15 @@ int build_cost(const std::vector<Variant>& variants) {
 int main(int argc, char** argv) {
   CLI::App cli{"Convergence study of the Aibo's physics settings (docs/performance.md)"};
   std::string names;
-  bool list = false, run_throughput = false, run_build_cost = false, run_crawl_scan = false;
+  bool list = false, run_throughput = false, run_build_cost = false, run_crawl_scan = false, run_landscape = false;
   int episodes = 40, rounds = 3;
   cli.add_option("--variants", names, "comma-separated variant names (default: all; --throughput: old,new)");
   cli.add_flag("--list", list, "list the variants");
   cli.add_flag("--throughput", run_throughput, "episodes per second per core of the stand, stand-up and walk");
-  cli.add_option("--episodes", episodes, "--throughput: episodes per experiment, variant and round")->check(CLI::Range(1, 400));
+  cli.add_option("--episodes", episodes, "--throughput, --landscape: episodes per experiment (and variant and round)")->check(CLI::Range(1, 400));
   cli.add_option("--rounds", rounds, "--throughput: rounds")->check(CLI::Range(1, 100));
   cli.add_flag("--build-cost", run_build_cost, "the cost of building a world against an episode's");
+  cli.add_flag("--landscape", run_landscape, "the same teams' fitness under every variant, against the first");
   cli.add_flag("--crawl-scan", run_crawl_scan, "the scripted crawls' ensemble (crawl_bench --scan) per variant");
   CLI11_PARSE(cli, argc, argv);
   try {
@@ -472,7 +550,7 @@ int main(int argc, char** argv) {
     }
     std::vector<Variant> chosen;
     if (names.empty()) {
-      if (run_throughput || run_build_cost) {
+      if (run_throughput || run_build_cost || run_landscape) {
         chosen = {find_variant(all, "old"), find_variant(all, "new")};
       } else {
         chosen.assign(all.begin(), all.end() - 1);
@@ -483,6 +561,7 @@ int main(int argc, char** argv) {
     if (run_throughput) return throughput(chosen, episodes, rounds);
     if (run_build_cost) return build_cost(chosen);
     if (run_crawl_scan) return crawl_scan(chosen);
+    if (run_landscape) return landscape(chosen, episodes);
     return study(chosen);
   } catch (const std::exception& e) {
     std::cerr << "physics_study: " << e.what() << std::endl;

@@ -57,6 +57,9 @@ void check_episode(const EpisodeStart& s) {
     throw std::invalid_argument("episode ticks must be in [1, " + std::to_string(kMaxEpisodeTicks) +
                                 "], got " + std::to_string(s.ticks));
   }
+  if (!(s.blend >= 0 && s.blend <= 1)) {
+    throw std::invalid_argument("episode pose blend must be in [0, 1], got " + std::to_string(s.blend));
+  }
   if (s.place && !(finite(s.x_m) && finite(s.y_m) && finite(s.yaw_rad))) {
     throw std::invalid_argument("episode start position must be finite");
   }

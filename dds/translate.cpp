@@ -154,6 +154,8 @@ ihu_dds::EpisodeStart to_dds(const EpisodeStart& m) {
   d.x_m(m.x_m);
   d.y_m(m.y_m);
   d.yaw_rad(m.yaw_rad);
+  d.blend_pose(bounded(m.blend_pose, 48));
+  d.blend(m.blend);
   d.dispatched_ns(m.dispatched_ns);
   d.rules(m.rules);
   d.contact_debounce_ticks(m.contact_debounce_ticks);
@@ -181,6 +183,8 @@ EpisodeStart from_dds(const ihu_dds::EpisodeStart& d) {
   m.x_m = d.x_m();
   m.y_m = d.y_m();
   m.yaw_rad = d.yaw_rad();
+  m.blend_pose = d.blend_pose().to_string();
+  m.blend = d.blend();
   m.dispatched_ns = d.dispatched_ns();
   m.rules = d.rules();
   m.contact_debounce_ticks = d.contact_debounce_ticks();

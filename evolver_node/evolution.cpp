@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "evolver_node/champion.hpp"
@@ -78,6 +79,37 @@ void write_best_trials_plot(const std::filesystem::path& run_dir, const std::str
                                  {{p.label, p.colour, y}}));
   }
   write_file_atomically(run_dir / "best_trials.svg", stacked_svg(svgs));
+}
+
+void write_schedule_plot(const std::filesystem::path& run_dir, const std::string& robot) {
+  const auto file = run_dir / "schedule.csv";
+  std::istringstream in(read_file(file));
+  std::string line;
+  std::getline(in, line);  // header
+  PlotSeries best{"generation's best, from its stage's start", "#1f77b4", {}};
+  PlotSeries task{"its best trial from the task's start", "#ff7f0e", {}};
+  PlotSeries champion{"champion (from the task's start)", "#2ca02c", {}};
+  PlotSeries stage{"stage", "#7f7f7f", {}};
+  long first = -1;
+  for (int row = 2; std::getline(in, line); ++row) {
+    long generation = 0;
+    int s = 0;
+    double blend = 0, b = 0, t = 0, c = 0;
+    if (std::sscanf(line.c_str(), "%ld,%d,%lf,%lf,%lf,%lf", &generation, &s, &blend, &b, &t, &c) != 6) {
+      throw InputError(file.string(), "line " + std::to_string(row), "not a schedule.csv row", line);
+    }
+    if (first < 0) first = generation;
+    best.y.push_back(b);
+    task.y.push_back(t);
+    champion.y.push_back(c);
+    stage.y.push_back(s);
+  }
+  if (first < 0) return;  // no generation yet
+  write_file_atomically(run_dir / "schedule.svg",
+                        stacked_svg({line_plot_svg(robot + ": the start-pose schedule", "generation", "fitness",
+                                                   {best, task, champion}, 0, first),
+                                     line_plot_svg(robot + ": the stage of each generation", "generation", "stage",
+                                                   {stage}, 0, first)}));
 }
 
 void write_rules_plot(const std::filesystem::path& run_dir, const std::string& robot) {
@@ -249,12 +281,18 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   const auto best_file = options.run_dir / "best_trials.csv";
   const auto timing_file = options.run_dir / "timing.csv";
   const auto rules_file = options.run_dir / "rules.csv";
+  const auto schedule_file = options.run_dir / "schedule.csv";
   const bool has_rules = tasks_have_rules(experiment);
+  const bool has_schedule = experiment.task().has_start_schedule();
+  const int stages = schedule_stages(experiment);
+  const char* const schedule_header = "generation,stage,blend,best,best_trial_task_fitness,champion_fitness\n";
   schema::Checkpoint checkpoint;
   std::ostream& out = *options.progress;
   int first_generation = 0;
   int fired = 0;        // rule switches fired so far
   int last_switch = 0;  // the generation after which the last one fired
+  int stage = 1;        // task.start_schedule's stage now (1 without one)
+  int stage_began = 0;  // the generation after which it began
   if (!options.resume_from.empty()) {
     checkpoint = read_checkpoint(options.resume_from);
     try {
@@ -269,6 +307,12 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
                        "more switches than the experiment has", std::to_string(fired));
     }
     last_switch = fired > 0 ? checkpoint.rule_switched_after(fired - 1) : 0;
+    stage = 1 + checkpoint.stage_started_after_size();
+    if (stage > stages) {
+      throw InputError(options.resume_from.string(), "stage_started_after", "more stages than the experiment has",
+                       std::to_string(stage));
+    }
+    stage_began = stage > 1 ? checkpoint.stage_started_after(stage - 2) : 0;
     for (const auto& g : checkpoint.history()) summary.history.push_back(from_proto(g));
     summary.best_generation = checkpoint.best_generation();
     summary.evaluations = checkpoint.evaluations();
@@ -277,6 +321,8 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       keep_generations(rules_file, first_generation);
     if (has_rules && !std::filesystem::exists(rules_file))
       write_file_atomically(rules_file, kRulesHeader);
+    if (has_schedule && std::filesystem::exists(schedule_file)) keep_generations(schedule_file, first_generation);
+    if (has_schedule && !std::filesystem::exists(schedule_file)) write_file_atomically(schedule_file, schedule_header);
     if (checkpoint.has_champion()) write_text_proto(summary.champion_file, checkpoint.champion());
     out << "evolve: resumed " << options.run_dir.string() << " after generation " << first_generation
         << " from " << options.resume_from.string() << std::endl;
@@ -285,6 +331,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     write_file_atomically(timing_file, "generation,wall_s,evaluations,evaluations_per_s\n");
     std::filesystem::remove(best_file);  // its header needs the task's measurement names
     if (has_rules) write_file_atomically(rules_file, kRulesHeader);
+    if (has_schedule) write_file_atomically(schedule_file, schedule_header);
   }
   *checkpoint.mutable_experiment() = experiment;
   std::ofstream csv(csv_file, std::ios::app);
@@ -292,6 +339,12 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   std::ofstream best_csv(best_file, std::ios::app);
   std::ofstream rules_csv;
   if (has_rules) rules_csv.open(rules_file, std::ios::app);
+  std::ofstream schedule_csv;
+  if (has_schedule) schedule_csv.open(schedule_file, std::ios::app);
+  // the champion's fitness from the task's own start(s): with a schedule the optimiser's best
+  // may be an easier stage's
+  bool has_champion = checkpoint.has_champion();
+  double champion_fitness = has_champion ? checkpoint.champion().fitness() : 0.0;
   out << "evolve: robot " << robot.name << ", seed " << experiment.seed() << ", "
       << shape.inputs << " networks x " << shape.hidden << " hidden; " << opt.describe() << "; "
       << opt.trial_count() << " trials x " << starts.size() << " episode(s) of "
@@ -322,9 +375,11 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     return c;
   };
 
-  // the target counts once every rule is on
+  // the target counts once every rule is on, and from the task's own start
   const auto reached_target = [&] {
-    return experiment.has_target_fitness() && fired >= experiment.task().rule_switch_size() && opt.has_best() &&
+    if (!experiment.has_target_fitness()) return false;
+    if (has_schedule) return has_champion && champion_fitness >= experiment.target_fitness();
+    return fired >= experiment.task().rule_switch_size() && opt.has_best() &&
            opt.best_fitness() >= experiment.target_fitness();
   };
   const auto t0 = Clock::now();
@@ -332,7 +387,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   for (int g = first_generation; g < experiment.generations(); ++g) {
     if (reached_target()) break;
     const auto tg = Clock::now();
-    starts = generation_starts(experiment, robot, g);
+    starts = stage_starts(experiment, robot, g, stage);
     for (EpisodeStart& s : starts) s.rules = rules_on(experiment, fired);
     // every trial, once per start
     const auto trials = static_cast<std::size_t>(opt.trial_count());
@@ -359,12 +414,42 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       if (fitness[t] > fitness[best_trial]) best_trial = t;
     }
 
-    // the optimiser decides what counts as a new best; the champion file follows it
+    // a schedule's stage before the last: the generation's best trial from the task's start
+    double best_trial_task_fitness = fitness[best_trial];
+    if (stage < stages) {
+      std::vector<EvaluationRequest> task_runs;
+      for (EpisodeStart s : generation_starts(experiment, robot, g)) {
+        s.rules = rules_on(experiment, fired);
+        EvaluationRequest r = requests[best_trial * starts.size()];
+        r.episode = s;
+        task_runs.push_back(r);
+      }
+      const std::vector<EpisodeResult> task_results = evaluator.evaluate(task_runs);
+      best_trial_task_fitness = 0;
+      for (const auto& r : task_results) best_trial_task_fitness += r.fitness;
+      best_trial_task_fitness /= static_cast<double>(task_results.size());
+      summary.evaluations += task_results.size();
+    }
+    const EvaluationRequest best_trial_team = requests[best_trial * starts.size()];
+
+    // the optimiser decides what counts as a new best; the champion file follows it, judged
+    // from the task's own start under a schedule
     const bool had_best = opt.has_best();
     const double best_before = opt.best_fitness();
     esp::GenerationStats stats = opt.tell(fitness);
     stats.generation = g + 1;
-    const bool improved = !had_best || opt.best_fitness() > best_before;
+    const bool opt_improved = !had_best || opt.best_fitness() > best_before;
+    bool improved = opt_improved;
+    std::optional<schema::Champion> trial_champion;
+    if (has_schedule && stage < stages) {
+      improved = !has_champion || best_trial_task_fitness > champion_fitness;
+      if (improved) {
+        trial_champion = make_champion(experiment, robot, shape, best_trial_team.weights, best_trial_team.hidden,
+                                       best_trial_task_fitness, g + 1);
+      }
+    } else if (has_schedule) {
+      improved = opt_improved && (!has_champion || opt.best_fitness() > champion_fitness);
+    }
     summary.history.push_back(stats);
     summary.evaluations += results.size();
     const double wall_g = std::chrono::duration<double>(Clock::now() - tg).count();
@@ -393,8 +478,63 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     }
     if (improved) {
       summary.best_generation = g + 1;
-      *checkpoint.mutable_champion() = champion_now(g + 1);
+      *checkpoint.mutable_champion() = trial_champion ? *trial_champion : champion_now(g + 1);
       write_text_proto(summary.champion_file, checkpoint.champion());
+      has_champion = true;
+      champion_fitness = checkpoint.champion().fitness();
+    }
+    const int generation_stage = stage;
+    if (has_schedule) {
+      schedule_csv << g + 1 << "," << stage << "," << exact_text(static_cast<double>(stage) / stages) << ","
+                   << exact_text(stats.best) << "," << exact_text(best_trial_task_fitness) << ","
+                   << exact_text(champion_fitness) << "\n";
+      schedule_csv.flush();
+    }
+    // a schedule's next stage, once this one is solved (or has had its generations); the
+    // best team is measured again from the new stage's start, as after a rule switch
+    std::string stage_line;
+    if (stage < stages) {
+      const auto& sc = experiment.task().start_schedule();
+      const bool solved = opt.has_best() && opt.best_fitness() >= sc.advance_at_fitness();
+      const bool spent = sc.max_generations_per_stage() > 0 && g + 1 - stage_began >= sc.max_generations_per_stage();
+      if (solved || spent) {
+        ++stage;
+        stage_began = g + 1;
+        checkpoint.add_stage_started_after(g + 1);
+        std::ostringstream line;
+        line << std::setprecision(6) << "evolve: after generation " << g + 1 << " stage " << stage << " of "
+             << stages << " begins ("
+             << (solved ? "the best reached " + exact_text(sc.advance_at_fitness())
+                        : std::to_string(sc.max_generations_per_stage()) + " generations in the stage")
+             << "): ";
+        if (stage < stages) {
+          line << "joints " << 100.0 * stage / stages << " % of the way from " << sc.from_pose() << " to "
+               << experiment.task().start(0).pose();
+        } else {
+          line << "the task's own start, " << experiment.task().start(0).pose();
+        }
+        if (opt.has_best()) {
+          std::vector<EvaluationRequest> again;
+          for (EpisodeStart s : stage_starts(experiment, robot, g + 1, stage)) {
+            s.rules = rules_on(experiment, fired);
+            again.push_back(best_request(s));
+          }
+          const std::vector<EpisodeResult> rescored = evaluator.evaluate(again);
+          double f = 0;
+          for (const auto& r : rescored) f += r.fitness;
+          f /= static_cast<double>(rescored.size());
+          summary.evaluations += rescored.size();
+          line << "; the best team scores " << f << " from it (was " << opt.best_fitness() << ")";
+          opt.rescore_best(f);
+          if (stage == stages && f > champion_fitness) {
+            summary.best_generation = g + 1;
+            *checkpoint.mutable_champion() = champion_now(g + 1);
+            write_text_proto(summary.champion_file, checkpoint.champion());
+            champion_fitness = f;
+          }
+        }
+        stage_line = line.str();
+      }
     }
     // incremental evolution: the next rule, if its time has come; the best team is measured
     // again under the new rules, so the best-ever (and the champion) stay comparable with
@@ -431,6 +571,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
                        optimizer_label(optimizer_name(experiment)));
     write_best_trials_plot(options.run_dir, robot.name);
     if (has_rules) write_rules_plot(options.run_dir, robot.name);
+    if (has_schedule) write_schedule_plot(options.run_dir, robot.name);
     store_optimizer_state(opt, checkpoint);
     *checkpoint.add_history() = to_proto(stats);
     checkpoint.set_best_generation(summary.best_generation);
@@ -439,6 +580,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     // between the two leaves files a resume can trim, never fewer rows than the checkpoint
     for (const auto& f : {csv_file, best_file, timing_file}) sync_file(f);
     if (has_rules) sync_file(rules_file);
+    if (has_schedule) sync_file(schedule_file);
     write_checkpoint(options.run_dir, checkpoint);
 
     // fitness to 4 significant digits: tasks differ by orders of magnitude (stand ~1e-5)
@@ -454,6 +596,12 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
         << episodes / wall_g << "  elapsed " << elapsed << " s" << note.str() << std::defaultfloat
         << std::endl;
     if (!switch_line.empty()) out << switch_line << std::endl;
+    if (generation_stage < stages) {
+      out << std::setprecision(4) << "         stage " << generation_stage << "/" << stages
+          << ": the best trial scores " << best_trial_task_fitness << " from the task's start; champion "
+          << champion_fitness << std::endl;
+    }
+    if (!stage_line.empty()) out << stage_line << std::endl;
     summary.generations = g + 1;
     if (reached_target()) {
       out << std::setprecision(6) << "evolve: target fitness " << experiment.target_fitness() << " reached"
@@ -461,7 +609,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       break;
     }
   }
-  summary.best_fitness = opt.best_fitness();
+  summary.best_fitness = has_schedule ? champion_fitness : opt.best_fitness();
   summary.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return summary;
 }

@@ -69,6 +69,9 @@ void write_best_trials_plot(const std::filesystem::path& run_dir, const std::str
 // generation's episodes that kept every rule on or broke each rule, and the median tick of a
 // break and episode length.
 void write_rules_plot(const std::filesystem::path& run_dir, const std::string& robot);
+// schedule.svg from schedule.csv (task.start_schedule): each generation's best, its best
+// trial from the task's start, the champion, and the stage.
+void write_schedule_plot(const std::filesystem::path& run_dir, const std::string& robot);
 // Reads a run directory's generations.csv; throws InputError for a malformed file.
 std::vector<esp::GenerationStats> read_generations_csv(const std::filesystem::path& file);
 

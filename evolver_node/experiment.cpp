@@ -176,6 +176,33 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     if (!std::isfinite(s.yaw_rad()))
       throw InputError(file, at + "yaw_rad", "must be finite", str(s.yaw_rad()));
   }
+  if (e.task().has_start_schedule()) {
+    const auto& sc = e.task().start_schedule();
+    const std::string at = "task.start_schedule.";
+    bool found = false;
+    for (const auto& p : robot.spec.pose()) found = found || p.name() == sc.from_pose();
+    if (!found) throw InputError(file, at + "from_pose", "robot " + robot.name + " has no such pose", sc.from_pose());
+    if (e.task().start_size() != 1 || e.task().random_starts() != 0) {
+      throw InputError(file, at + "from_pose",
+                       "a schedule leads to the task's one start (task.start: exactly one, no random_starts)",
+                       sc.from_pose());
+    }
+    if (sc.from_pose() == e.task().start(0).pose()) {
+      throw InputError(file, at + "from_pose", "is the task's start itself", sc.from_pose());
+    }
+    require_range(file, at + "stages", sc.stages(), 2, 100);
+    if (!sc.has_advance_at_fitness()) {
+      throw InputError(file, at + "advance_at_fitness", "must be set", "");
+    }
+    if (!std::isfinite(sc.advance_at_fitness())) {
+      throw InputError(file, at + "advance_at_fitness", "must be finite", str(sc.advance_at_fitness()));
+    }
+    require_range(file, at + "max_generations_per_stage", sc.max_generations_per_stage(), 0, 1000000);
+    if (e.task().rule_switch_size() > 0) {
+      throw InputError(file, at + "from_pose", "set beside task.rule_switch (one kind of incremental evolution per run)",
+                       sc.from_pose());
+    }
+  }
   if (e.task().random_starts() > 0) {
     try {
       generation_starts(e, robot, 0);  // the first generation's starts exist
@@ -386,6 +413,30 @@ std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const Robo
     starts.push_back(one);
   }
   if (starts.empty() && e.task().random_starts() == 0) starts.push_back(base);
+  return starts;
+}
+
+int schedule_stages(const schema::Experiment& e) {
+  return e.task().has_start_schedule() ? e.task().start_schedule().stages() : 1;
+}
+
+std::vector<EpisodeStart> stage_starts(const schema::Experiment& e, const RobotDescription& robot, int generation,
+                                       int stage) {
+  std::vector<EpisodeStart> starts = generation_starts(e, robot, generation);
+  const int stages = schedule_stages(e);
+  if (stage >= stages) return starts;
+  // the one start (validated), from the easy pose blended toward it
+  EpisodeStart& s = starts.at(0);
+  s.blend_pose = s.pose;
+  s.pose = e.task().start_schedule().from_pose();
+  s.blend = static_cast<double>(stage) / stages;
+  if (!s.place) {  // where the task's start stands, not where the easy pose does
+    const auto& target = robot.pose(s.blend_pose);
+    s.place = true;
+    s.x_m = target.x_m();
+    s.y_m = target.y_m();
+    s.yaw_rad = target.yaw_rad();
+  }
   return starts;
 }
 

@@ -61,6 +61,14 @@ std::string rules_text(uint32_t rules);
 // and no random starts).
 std::vector<EpisodeStart> episode_starts(const schema::Experiment& e, const RobotDescription& robot);
 
+// task.start_schedule's stages (1 without one).
+int schedule_stages(const schema::Experiment& e);
+// The episodes of every trial of `generation` in schedule stage `stage` (1-based): the
+// generation's starts (generation_starts) for the last stage (or without a schedule), else the
+// task's one start reached from the schedule's from_pose by stage / stages.
+std::vector<EpisodeStart> stage_starts(const schema::Experiment& e, const RobotDescription& robot, int generation,
+                                       int stage);
+
 // The first configured start, else the default pose: what `evaluate` runs unless told.
 EpisodeStart default_episode(const schema::Experiment& e, const RobotDescription& robot);
 

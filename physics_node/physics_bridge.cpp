@@ -19,6 +19,10 @@ void PhysicsBridge::begin_episode(const EpisodeStart& start) {
   placement.x_m = start.x_m;
   placement.y_m = start.y_m;
   placement.yaw_rad = start.yaw_rad;
+  if (!start.blend_pose.empty()) {
+    placement.blend_toward = &robot_.pose(start.blend_pose);
+    placement.blend = start.blend;
+  }
   // a fresh world per episode: a reset is bit-identical by construction
   world_.reset();
   world_ = std::make_unique<World>(model_, placement,

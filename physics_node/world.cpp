@@ -265,12 +265,17 @@ void World::Impl::build_robot(const Placement& placement) {
   const double y_m = placement.place ? placement.y_m : pose.y_m();
   const double yaw_rad = placement.place ? placement.yaw_rad : pose.yaw_rad();
   body->setBaseWorldTransform(planar_pose(x_m, y_m, pose.z_m(), yaw_rad) * root.com_in_link);
-  for (const auto& j : pose.joint()) {
-    const int link = model->joint_link(j.joint());
-    if (link > 0 && links[static_cast<std::size_t>(link)].joint != JointKind::kFixed) {
-      body->setJointPos(link - 1, j.position_rad());
+  const auto set_joints = [&](const schema::Pose& p, double share) {
+    for (const auto& j : p.joint()) {
+      const int link = model->joint_link(j.joint());
+      if (link > 0 && links[static_cast<std::size_t>(link)].joint != JointKind::kFixed) {
+        const double from = body->getJointPos(link - 1);
+        body->setJointPos(link - 1, from + share * (j.position_rad() - from));
+      }
     }
-  }
+  };
+  set_joints(pose, 1);
+  if (placement.blend_toward != nullptr) set_joints(*placement.blend_toward, placement.blend);
   world->addMultiBody(body.get());
 
   // colliders, placed before they enter the broadphase
@@ -298,6 +303,21 @@ void World::Impl::build_robot(const Placement& placement) {
   }
   body->forwardKinematics(scratch_rot, scratch_pos);
   body->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
+  if (placement.blend_toward != nullptr) {
+    // rest on the ground: the lowest point of any shape (its bounding box, margins included)
+    // kRestClearance_m above z = 0
+    double lowest = std::numeric_limits<double>::infinity();
+    for (auto& c : colliders) {
+      btVector3 lo, hi;
+      c->getCollisionShape()->getAabb(c->getWorldTransform(), lo, hi);
+      lowest = std::min(lowest, static_cast<double>(lo.z()));
+    }
+    btTransform base = body->getBaseWorldTransform();
+    base.getOrigin().setZ(base.getOrigin().z() + kRestClearance_m - lowest);
+    body->setBaseWorldTransform(base);
+    body->forwardKinematics(scratch_rot, scratch_pos);
+    body->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
+  }
   for (auto& c : colliders) {
     world->addCollisionObject(c.get(), kRobotGroup, kStaticGroup);
   }

@@ -23,13 +23,19 @@ struct WorldSettings {
 };
 
 // Where the robot starts: a named pose, optionally moved to (x, y, yaw) on the ground.
+// With `blend_toward`, the joints start `blend` of the way from `pose`'s angles to that pose's
+// (0: pose, 1: blend_toward), and the robot rests on the ground: its lowest collision shape
+// kRestClearance_m above it, whatever the poses' heights (a start-pose schedule's stages).
 struct Placement {
   const schema::Pose* pose = nullptr;  // required
   bool place = false;
   double x_m = 0;
   double y_m = 0;
   double yaw_rad = 0;
+  const schema::Pose* blend_toward = nullptr;
+  double blend = 0;
 };
+inline constexpr double kRestClearance_m = 0.001;
 
 // Pose of the base link in the world frame.
 struct BaseState {

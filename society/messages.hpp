@@ -118,6 +118,10 @@ struct EpisodeStart {
   double x_m = 0;
   double y_m = 0;
   double yaw_rad = 0;
+  // a start-pose schedule's stage: the joints start `blend` (0..1) of the way from `pose`'s
+  // toward `blend_pose`'s angles, the robot resting on the ground (none if empty)
+  std::string blend_pose;
+  double blend = 0;
   // steady_clock of the evolver when it sent the request, in ns (the same clock as the
   // bridge's only on one host: for the dispatch latency benchmark, never for a result)
   uint64_t dispatched_ns = 0;

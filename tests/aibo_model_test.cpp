@@ -345,6 +345,53 @@ TEST(AiboModel, EpisodeRepeatsBitIdentically) {
               differing, b1.back().x_m, b1.back().y_m, b1.back().z_m);
 }
 
+// A start-pose schedule's stage: the joints part of the way from the stand to lying, the robot
+// resting on the ground 1 mm above it whatever the poses' heights, and settling there.
+TEST(AiboModel, ABlendedStartRestsOnTheGround) {
+  const schema::Pose& stand = aibo().pose("stand");
+  const schema::Pose& lying = aibo().pose("lying");
+  const auto start = [&](double blend) {
+    Placement placement;
+    placement.pose = &stand;
+    placement.blend_toward = &lying;
+    placement.blend = blend;
+    return std::make_unique<World>(aibo_model(), placement, kSettings);
+  };
+  // blend 0: the stand's joints, rested (its rear paws start 0.3 mm up, so 0.7 mm higher)
+  EXPECT_NEAR(start(0)->base().z_m, stand.z_m() + 0.0007, 0.0002);
+  // blend 1: lying's joints; its pose height leaves the same 1 mm
+  EXPECT_NEAR(start(1)->base().z_m, lying.z_m(), 0.0002);
+  const std::size_t lf_j3 = static_cast<std::size_t>(aibo().device_index("lf_j3"));
+  const std::size_t lh_j1 = static_cast<std::size_t>(aibo().device_index("lh_j1"));
+  for (double blend : {0.25, 0.5, 0.75}) {
+    auto world = start(blend);
+    const auto joint = [&](const schema::Pose& p, const std::string& name) {
+      for (const auto& j : p.joint()) {
+        if (j.joint() == name) return j.position_rad();
+      }
+      return std::nan("");
+    };
+    EXPECT_NEAR(world->joint_position(lh_j1), joint(stand, "lh_j1") + blend * (joint(lying, "lh_j1") - joint(stand, "lh_j1")),
+                1e-12);
+    EXPECT_NEAR(world->joint_position(lf_j3), joint(stand, "lf_j3") + blend * (joint(lying, "lf_j3") - joint(stand, "lf_j3")),
+                1e-12);
+    const double z0 = world->base().z_m;
+    EXPECT_GT(z0, lying.z_m() - 0.001) << blend;
+    EXPECT_LT(z0, stand.z_m() + 0.002) << blend;
+    const std::vector<int> hold(aibo().devices.size(), 0);
+    while (world->time_s() < 2.0 - 1e-9) {
+      world->command(hold);
+      world->step();
+    }
+    // it settles onto what it rests on: no drop, no bounce
+    const BaseState b = world->base();
+    std::printf("blend %.2f: rests at z %.4f m, after 2 s %.4f m, roll %.3f pitch %.3f rad\n", blend, z0, b.z_m,
+                b.roll_rad, b.pitch_rad);
+    EXPECT_NEAR(b.z_m, z0, 0.02) << blend;
+    EXPECT_LT(std::abs(b.roll_rad), 0.1) << blend;
+  }
+}
+
 // The stand-up task is reachable with the paper's actuation: from the lying pose, every servo
 // stepping straight toward Sony's stand angles brings the trunk up onto four paws within the
 // task's 10 s (313 ticks). A controller that gets there exists, so a crouch is not the model's

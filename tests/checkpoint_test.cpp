@@ -243,6 +243,80 @@ TEST_F(CheckpointTest, RuleSwitchesAreLoggedRescoreTheChampionAndSurviveAResume)
   EXPECT_EQ(plot.find("nan"), std::string::npos);
 }
 
+// The stand-up with a start-pose schedule, in seconds: three stages of one generation each
+// (from Sony's stand a third, then two thirds of the way to lying, then lying itself).
+fs::path write_tiny_stand_up_schedule(const fs::path& file) {
+  schema::Experiment e;
+  parse_text_proto(testing::source_dir() / "experiments/aibo_stand_up.pbtxt", e);
+  e.set_generations(4);
+  e.clear_target_fitness();
+  e.mutable_esp()->set_subpopulation_size(4);
+  e.mutable_esp()->set_trials_per_neuron(2);
+  e.mutable_task()->set_episode_s(0.5);
+  auto* schedule = e.mutable_task()->mutable_start_schedule();
+  schedule->set_from_pose("stand");
+  schedule->set_stages(3);
+  schedule->set_advance_at_fitness(10);  // never: each stage ends after its generation
+  schedule->set_max_generations_per_stage(1);
+  write_text_proto(file, e);
+  return file;
+}
+
+TEST_F(CheckpointTest, AStartScheduleAdvancesJudgesTheChampionFromTheTasksStartAndSurvivesAResume) {
+  const fs::path config = write_tiny_stand_up_schedule(*dir_ / "stand_up_schedule.pbtxt");
+  std::string reference_out, out;
+  ASSERT_EQ(testing::run_command(fresh_run(config, *dir_ / "schedule_reference"), reference_out), 0) << reference_out;
+  EXPECT_NE(reference_out.find("evolve: after generation 1 stage 2 of 3 begins (1 generations in the stage): joints "
+                               "66.6667 % of the way from stand to lying; the best team scores "),
+            std::string::npos)
+      << reference_out;
+  EXPECT_NE(reference_out.find("evolve: after generation 2 stage 3 of 3 begins (1 generations in the stage): the "
+                               "task's own start, lying; the best team scores "),
+            std::string::npos)
+      << reference_out;
+  // schedule.csv: the stage of every generation, and its best trial's fitness from lying
+  const std::string schedule = testing::read_text(*dir_ / "schedule_reference" / "schedule.csv");
+  std::istringstream rows(schedule);
+  std::string row;
+  std::getline(rows, row);
+  EXPECT_EQ(row, "generation,stage,blend,best,best_trial_task_fitness,champion_fitness");
+  const int expected_stage[] = {1, 2, 3, 3};
+  double champion = -1;
+  for (int g = 1; g <= 4; ++g) {
+    ASSERT_TRUE(std::getline(rows, row)) << schedule;
+    int generation = 0, stage = 0;
+    double blend = 0, best = 0, task = 0;
+    ASSERT_EQ(std::sscanf(row.c_str(), "%d,%d,%lf,%lf,%lf,%lf", &generation, &stage, &blend, &best, &task, &champion), 6)
+        << row;
+    EXPECT_EQ(generation, g);
+    EXPECT_EQ(stage, expected_stage[g - 1]) << row;
+    EXPECT_DOUBLE_EQ(blend, stage / 3.0) << row;
+    if (stage == 3) {
+      EXPECT_EQ(best, task) << "the last stage is the task itself: " << row;
+    }
+    EXPECT_GE(champion, task) << row;
+  }
+  EXPECT_FALSE(std::getline(rows, row)) << schedule;
+  // the champion is judged from lying: evaluate (from the task's start) replays its fitness
+  const fs::path reference_champion = *dir_ / "schedule_reference" / "champion.pbtxt";
+  ASSERT_EQ(testing::run_command({evolver(), "evaluate", "--inprocess", "--champion", reference_champion.string()}, out), 0)
+      << out;
+  const auto fitness_at = out.find("\"fitness\":");
+  ASSERT_NE(fitness_at, std::string::npos) << out;
+  EXPECT_EQ(std::stod(out.substr(fitness_at + 10)), champion) << out;
+
+  // stopped in stage 2 and resumed: the uninterrupted run's files
+  const fs::path run = *dir_ / "schedule_resumed";
+  auto argv = fresh_run(config, run);
+  argv.insert(argv.end(), {"--generations", "2"});
+  ASSERT_EQ(testing::run_command(argv, out), 0) << out;
+  ASSERT_EQ(testing::run_command(resume_run(run, {"--generations", "4"}), out), 0) << out;
+  for (const char* f : {"champion.pbtxt", "generations.csv", "best_trials.csv", "schedule.csv"}) {
+    EXPECT_EQ(testing::read_text(run / f), testing::read_text(*dir_ / "schedule_reference" / f)) << f;
+  }
+}
+
+
 TEST_F(CheckpointTest, DamagedCheckpointIsRefusedAndThePreviousOneStillWorks) {
   const fs::path run = *dir_ / "damaged";
   std::string out;

@@ -122,6 +122,7 @@ TEST(ProtocolTest, AnEpisodeRequestBeyondTheLimitsIsAnsweredAsFailedAndTheBridge
        [](EpisodeStart& s) { s.physics.solver_residual_threshold = std::numeric_limits<double>::quiet_NaN(); }},
       {"contact ERP", [](EpisodeStart& s) { s.physics.contact_erp = 1.5; }},
       {"collision margin", [](EpisodeStart& s) { s.physics.collision_margin_m = -0.001; }},
+      {"pose blend", [](EpisodeStart& s) { s.blend = std::numeric_limits<double>::infinity(); }},
       {"control period",
        [](EpisodeStart& s) { s.control_period_s = std::numeric_limits<double>::infinity(); }},
       {"start position", [](EpisodeStart& s) {

@@ -41,6 +41,8 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   m.x_m = 0.25;
   m.y_m = -0.5;
   m.yaw_rad = 1.25;
+  m.blend_pose = "lying";
+  m.blend = 0.375;
   m.dispatched_ns = 987654321ull;
   m.rules = 0b1011;
   m.contact_debounce_ticks = 2;
@@ -62,6 +64,8 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   EXPECT_EQ(back.x_m, m.x_m);
   EXPECT_EQ(back.y_m, m.y_m);
   EXPECT_EQ(back.yaw_rad, m.yaw_rad);
+  EXPECT_EQ(back.blend_pose, m.blend_pose);
+  EXPECT_EQ(back.blend, m.blend);
   EXPECT_EQ(back.dispatched_ns, m.dispatched_ns);
   EXPECT_EQ(back.rules, m.rules);
   EXPECT_EQ(back.contact_debounce_ticks, m.contact_debounce_ticks);
