@@ -353,5 +353,66 @@ TEST(ExperimentTest, CheckpointsHoldEachOptimizersWholeStateAndOnlyItsOwn) {
   }
 }
 
+TEST(ExperimentTest, AStartScheduleIsValidatedAndBlendsTheStartStageByStage) {
+  const auto robots = testing::source_dir() / "robots";
+  const RobotDescription aibo = load_robot(robots, "aibo_ers7");
+  const schema::Experiment up = load_experiment(testing::source_dir() / "experiments/aibo_stand_up.pbtxt", robots);
+  const auto message = [&](const schema::Experiment& e) {
+    try {
+      validate_experiment(e, aibo, "x.pbtxt");
+      return std::string("accepted");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+  };
+  schema::Experiment e = up;
+  auto* sc = e.mutable_task()->mutable_start_schedule();
+  sc->set_from_pose("stand");
+  sc->set_stages(4);
+  sc->set_advance_at_fitness(0.526);
+  EXPECT_EQ(message(e), "accepted");
+  EXPECT_EQ(schedule_stages(e), 4);
+  EXPECT_EQ(schedule_stages(up), 1);
+  for (int stage = 1; stage <= 3; ++stage) {
+    const auto starts = stage_starts(e, aibo, 0, stage);
+    ASSERT_EQ(starts.size(), 1u);
+    EXPECT_EQ(starts[0].pose, "stand");
+    EXPECT_EQ(starts[0].blend_pose, "lying");
+    EXPECT_EQ(starts[0].blend, stage / 4.0);
+    EXPECT_TRUE(starts[0].place);
+  }
+  const auto last = stage_starts(e, aibo, 0, 4);
+  EXPECT_EQ(last[0].pose, "lying");
+  EXPECT_TRUE(last[0].blend_pose.empty());
+  EXPECT_EQ(last[0].blend, 0);
+  // each refusal names its field
+  const std::vector<std::pair<std::string, std::function<void(schema::Experiment&)>>> bad{
+      {"task.start_schedule.from_pose: robot aibo_ers7 has no such pose",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->set_from_pose("sit"); }},
+      {"task.start_schedule.from_pose: is the task's start itself",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->set_from_pose("lying"); }},
+      {"task.start_schedule.stages",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->set_stages(1); }},
+      {"task.start_schedule.advance_at_fitness: must be set",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->clear_advance_at_fitness(); }},
+      {"task.start_schedule.advance_at_fitness: must be finite",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->set_advance_at_fitness(std::nan("")); }},
+      {"task.start_schedule.max_generations_per_stage",
+       [](schema::Experiment& x) { x.mutable_task()->mutable_start_schedule()->set_max_generations_per_stage(-1); }},
+      {"exactly one",
+       [](schema::Experiment& x) { x.mutable_task()->add_start()->set_pose("stand"); }},
+  };
+  for (const auto& [expected, damage] : bad) {
+    schema::Experiment x = e;
+    damage(x);
+    EXPECT_NE(message(x).find(expected), std::string::npos) << expected << " / " << message(x);
+  }
+  schema::Experiment walk = load_experiment(testing::source_dir() / "experiments/aibo_walk.pbtxt", robots);
+  *walk.mutable_task()->mutable_start_schedule() = *sc;
+  walk.mutable_task()->clear_start();
+  walk.mutable_task()->add_start()->set_pose("lying");
+  EXPECT_NE(message(walk).find("one kind of incremental evolution"), std::string::npos) << message(walk);
+}
+
 }  // namespace
 }  // namespace ihu::evolver
