@@ -97,6 +97,10 @@ std::vector<Variant> all_variants() {
       variant("dt4_it3", "4 ms steps, 3 iterations", 8, 3),
       variant("dt4_res1e-6", "4 ms steps, iterations stop at residual 1e-6", 8, 10, 1e-6),
       variant("dt8_it5", "8 ms steps, 5 iterations", 4, 5),
+      variant("dt4.6", "4.57 ms steps (7 per tick)", 7, 10),
+      variant("dt5.3", "5.33 ms steps (6 per tick)", 6, 10),
+      variant("dt4_it8", "4 ms steps, 8 iterations", 8, 8),
+      variant("dt4_it7", "4 ms steps, 7 iterations", 8, 7),
       variant("dt8_it3", "8 ms steps, 3 iterations", 4, 3),
   };
 }
@@ -280,16 +284,16 @@ struct Workload {
   std::vector<ihu::evolver::EvaluationRequest> requests;
 };
 
-// The stand, stand-up and walk experiments, each with `episodes` teams: its optimiser's first
+// The named experiments (experiments/NAME.pbtxt), each with `episodes` teams: its optimiser's first
 // generation's trials (seeded), from the experiment's start.
-std::vector<Workload> make_workloads(int episodes) {
+std::vector<Workload> make_workloads(int episodes, const std::vector<std::string>& names) {
   const auto root = ihu::default_robots_root();
   const std::filesystem::path experiments = root.parent_path() / "experiments";
   std::vector<Workload> workloads;
-  for (const char* name : {"aibo_stand", "aibo_stand_up", "aibo_walk"}) {
+  for (const std::string& name : names) {
     Workload w;
     w.name = name;
-    w.experiment = ihu::evolver::load_experiment(experiments / (std::string(name) + ".pbtxt"), root);
+    w.experiment = ihu::evolver::load_experiment(experiments / (name + ".pbtxt"), root);
     w.robot = ihu::load_robot(root, w.experiment.robot());
     const ihu::NetworkShape shape = ihu::evolver::network_shape(w.experiment, w.robot);
     const auto opt = ihu::evolver::make_optimizer(w.experiment, shape);
@@ -357,8 +361,8 @@ double rank_correlation(const std::vector<double>& a, const std::vector<double>&
 
 // The fitness landscape the optimiser sees: the same teams' fitness under every variant,
 // against the first: mean, rank correlation, and the share within 1 % (or 1e-4) of it.
-int landscape(const std::vector<Variant>& variants, int episodes) {
-  const std::vector<Workload> workloads = make_workloads(episodes);
+int landscape(const std::vector<Variant>& variants, int episodes, const std::vector<std::string>& names) {
+  const std::vector<Workload> workloads = make_workloads(episodes, names);
   std::printf("| experiment | setting | mean fitness | best | rank correlation with %s | teams within 1 %% of %s |\n"
               "|---|---|---|---|---|---|\n",
               variants.front().name.c_str(), variants.front().name.c_str());
@@ -386,8 +390,8 @@ int landscape(const std::vector<Variant>& variants, int episodes) {
 
 // Episodes per second on one core: the first generation's trials of each experiment under
 // each variant, alternating in rounds.
-int throughput(const std::vector<Variant>& variants, int episodes, int rounds) {
-  std::vector<Workload> workloads = make_workloads(episodes);
+int throughput(const std::vector<Variant>& variants, int episodes, int rounds, const std::vector<std::string>& names) {
+  std::vector<Workload> workloads = make_workloads(episodes, names);
   // seconds per workload and variant, summed over the rounds
   std::map<std::pair<std::string, std::string>, std::vector<double>> rate;
   for (int round = 0; round < rounds; ++round) {
@@ -532,11 +536,14 @@ int main(int argc, char** argv) {
   std::string names;
   bool list = false, run_throughput = false, run_build_cost = false, run_crawl_scan = false, run_landscape = false;
   int episodes = 40, rounds = 3;
+  std::string experiment_names = "aibo_stand,aibo_stand_up,aibo_walk";
   cli.add_option("--variants", names, "comma-separated variant names (default: all; --throughput: old,new)");
   cli.add_flag("--list", list, "list the variants");
   cli.add_flag("--throughput", run_throughput, "episodes per second per core of the stand, stand-up and walk");
   cli.add_option("--episodes", episodes, "--throughput, --landscape: episodes per experiment (and variant and round)")->check(CLI::Range(1, 400));
   cli.add_option("--rounds", rounds, "--throughput: rounds")->check(CLI::Range(1, 100));
+  cli.add_option("--experiments", experiment_names,
+                 "--throughput, --landscape: experiments/NAME.pbtxt, comma-separated (default: the stand, stand-up and walk)");
   cli.add_flag("--build-cost", run_build_cost, "the cost of building a world against an episode's");
   cli.add_flag("--landscape", run_landscape, "the same teams' fitness under every variant, against the first");
   cli.add_flag("--crawl-scan", run_crawl_scan, "the scripted crawls' ensemble (crawl_bench --scan) per variant");
@@ -558,10 +565,11 @@ int main(int argc, char** argv) {
     } else {
       for (const std::string& n : split(names)) chosen.push_back(find_variant(all, n));
     }
-    if (run_throughput) return throughput(chosen, episodes, rounds);
+    const std::vector<std::string> experiments = split(experiment_names);
+    if (run_throughput) return throughput(chosen, episodes, rounds, experiments);
     if (run_build_cost) return build_cost(chosen);
     if (run_crawl_scan) return crawl_scan(chosen);
-    if (run_landscape) return landscape(chosen, episodes);
+    if (run_landscape) return landscape(chosen, episodes, experiments);
     return study(chosen);
   } catch (const std::exception& e) {
     std::cerr << "physics_study: " << e.what() << std::endl;

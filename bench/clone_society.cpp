@@ -1,0 +1,362 @@
+// Behaviour cloning of the IHU society (issue 16, docs/stand_up.md "Can the society express
+// it?"): fits the 31 IHU networks by supervised learning to a scripted stand-up, then runs the
+// cloned society closed-loop. It separates a search failure from a limit of the architecture:
+// if networks of the experiment's shape, each hearing only what it hears in the society, can
+// be fitted to get the robot up, the stand-up is expressible and the optimiser's failure is
+// the search's.
+//   clone_society [--experiment experiments/aibo_stand_up.pbtxt] [--out FILE.pbtxt]
+//                 [--dagger 10] [--epochs 3000] [--seed 1]
+// The demonstration: every servo stepping straight toward Sony's stand angles from the
+// experiment's start (the scripted stand-up of tests/aibo_model_test.cpp, one command step per
+// tick), for the experiment's episode. What each IHU hears at tick t is what it would hear in
+// the society if every IHU had said at t-1 what the script makes it say: an actuator IHU the
+// level of its scripted command (0, 0.5, 1), a sensor IHU its quantised reading; a sensor IHU
+// hears its own reading in its own slot. Each network (the experiment's: 31 inputs, 8 logistic
+// hidden units, one logistic output, no output bias) is fitted to those pairs by Adam on the
+// squared error (actuator targets 1/6, 1/2, 5/6: the middles of the thirds the IHU maps to
+// down, hold, up; sensor targets their levels). A cloned society drifts from the states it was
+// shown; --dagger N then runs it closed-loop N times, labels every state it visits with the
+// script's command for that state (the script is a function of the servo targets: DAgger, Ross,
+// Gordon and Bagnell 2011) and refits on everything gathered.
+// Prints, per round, the fit (the share of ticks each network's quantised output equals its
+// target) and the closed-loop outcome (fitness, height, paws); writes the last round's
+// networks as a champion whose fitness is the closed-loop one through the in-process society
+// (the bridge, 31 IhuUnits and the farm), which the tool checks against its own run of the
+// loop: `evolver_node evaluate --champion FILE` replays it, in-process or over DDS.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
+
+#include "evolver_node/champion.hpp"
+#include "evolver_node/composer.hpp"
+#include "evolver_node/esp/rng.hpp"
+#include "evolver_node/experiment.hpp"
+#include "evolver_node/farm.hpp"
+#include "physics_node/robot_model.hpp"
+#include "physics_node/world.hpp"
+#include "society/inprocess_bus.hpp"
+#include "society/network.hpp"
+#include "society/quantisation.hpp"
+#include "society/input_error.hpp"
+#include "society/text_proto.hpp"
+
+namespace {
+
+using ihu::DeviceKind;
+using ihu::DeviceInfo;
+
+// The scripted stand-up's command for every actuator from the world's readings (an actuator
+// reads its target): one step toward Sony's stand angle unless within half a step.
+std::vector<int> script_commands(const ihu::RobotDescription& robot, const std::vector<double>& goal,
+                                 const std::vector<double>& raw) {
+  std::vector<int> c(robot.devices.size(), 0);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (robot.devices[i].kind != DeviceKind::kActuator || std::isnan(goal[i])) continue;
+    const double half_step = 0.5 * robot.devices[i].command_step;
+    c[i] = raw[i] < goal[i] - half_step ? 1 : (raw[i] > goal[i] + half_step ? -1 : 0);
+  }
+  return c;
+}
+
+// What every IHU says at a tick, if it says what the script makes it say: an actuator its
+// command's level, a sensor its quantised reading.
+std::vector<double> scripted_outputs(const ihu::RobotDescription& robot, const std::vector<double>& raw,
+                                     const std::vector<int>& commands) {
+  std::vector<double> o(robot.devices.size());
+  for (std::size_t i = 0; i < o.size(); ++i) {
+    const DeviceInfo& d = robot.devices[i];
+    o[i] = d.kind == DeviceKind::kActuator ? ihu::command_level(static_cast<ihu::Command>(commands[i]))
+                                           : ihu::quantise_sensor(d, raw[i]);
+  }
+  return o;
+}
+
+// One training pair per IHU and tick: its inputs and its target.
+struct Samples {
+  std::vector<Eigen::MatrixXd> inputs;   // per IHU: ticks x devices
+  std::vector<Eigen::VectorXd> targets;  // per IHU: ticks
+};
+
+double fit_target(const DeviceInfo& d, double level) {
+  if (d.kind != DeviceKind::kActuator) return level;
+  return level < 0.25 ? 1.0 / 6 : level > 0.75 ? 5.0 / 6 : 0.5;
+}
+
+// Appends one episode's pairs: at tick t IHU i hears outputs[t-1] (zeros at t = 0) with its own
+// slot its quantised reading (sensor) or its own previous output (actuator), and is to say
+// labels[t].
+void append(Samples& s, const ihu::RobotDescription& robot, const std::vector<std::vector<double>>& raw,
+            const std::vector<std::vector<double>>& heard, const std::vector<std::vector<double>>& labels) {
+  const std::size_t n = robot.devices.size(), ticks = raw.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const DeviceInfo& d = robot.devices[i];
+    Eigen::MatrixXd x(ticks, static_cast<Eigen::Index>(n));
+    Eigen::VectorXd y(static_cast<Eigen::Index>(ticks));
+    for (std::size_t t = 0; t < ticks; ++t) {
+      for (std::size_t j = 0; j < n; ++j) {
+        x(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(j)) = t == 0 ? 0.0 : heard[t - 1][j];
+      }
+      x(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(i)) =
+          d.kind == DeviceKind::kSensor ? ihu::quantise_sensor(d, raw[t][i]) : (t == 0 ? 0.0 : heard[t - 1][i]);
+      y(static_cast<Eigen::Index>(t)) = fit_target(d, labels[t][i]);
+    }
+    if (s.inputs.size() < n) {
+      s.inputs.push_back(x);
+      s.targets.push_back(y);
+    } else {
+      Eigen::MatrixXd& X = s.inputs[i];
+      Eigen::VectorXd& Y = s.targets[i];
+      X.conservativeResize(X.rows() + x.rows(), Eigen::NoChange);
+      X.bottomRows(x.rows()) = x;
+      Y.conservativeResize(Y.size() + y.size());
+      Y.tail(y.size()) = y;
+    }
+  }
+}
+
+// Fits one feed-forward network (the society's layout: per hidden unit its input weights, its
+// bias, its output weight) to (x, y) by full-batch Adam on the mean squared error, from `w`.
+void fit(std::vector<double>& w, int hidden, const Eigen::MatrixXd& x, const Eigen::VectorXd& y, int epochs) {
+  const Eigen::Index n = x.cols(), m = x.rows(), h = hidden;
+  const Eigen::Index genes = n + 2;
+  Eigen::MatrixXd W(h, n);  // input weights
+  Eigen::VectorXd b(h), v(h);
+  for (Eigen::Index k = 0; k < h; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) W(k, i) = w[static_cast<std::size_t>(k * genes + i)];
+    b(k) = w[static_cast<std::size_t>(k * genes + n)];
+    v(k) = w[static_cast<std::size_t>(k * genes + n + 1)];
+  }
+  const double rate = 0.01, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  Eigen::MatrixXd mW = Eigen::MatrixXd::Zero(h, n), sW = mW;
+  Eigen::VectorXd mb = Eigen::VectorXd::Zero(h), sb = mb, mv = mb, sv = mb;
+  const auto logistic = [](double z) { return 1.0 / (1.0 + std::exp(-z)); };
+  for (int epoch = 1; epoch <= epochs; ++epoch) {
+    const Eigen::MatrixXd a = ((x * W.transpose()).rowwise() + b.transpose()).unaryExpr(logistic);  // m x h
+    const Eigen::VectorXd out = (a * v).unaryExpr(logistic);                                          // m
+    const Eigen::VectorXd d_out = (2.0 / static_cast<double>(m)) * (out - y).cwiseProduct(out.cwiseProduct(
+                                                                       Eigen::VectorXd::Ones(m) - out));
+    const Eigen::VectorXd g_v = a.transpose() * d_out;
+    const Eigen::MatrixXd d_a = (d_out * v.transpose()).cwiseProduct(a.cwiseProduct(Eigen::MatrixXd::Ones(m, h) - a));
+    const Eigen::MatrixXd g_W = d_a.transpose() * x;
+    const Eigen::VectorXd g_b = d_a.colwise().sum().transpose();
+    const double c1 = 1 - std::pow(beta1, epoch), c2 = 1 - std::pow(beta2, epoch);
+    mW = beta1 * mW + (1 - beta1) * g_W;
+    sW = beta2 * sW + (1 - beta2) * g_W.cwiseProduct(g_W);
+    mb = beta1 * mb + (1 - beta1) * g_b;
+    sb = beta2 * sb + (1 - beta2) * g_b.cwiseProduct(g_b);
+    mv = beta1 * mv + (1 - beta1) * g_v;
+    sv = beta2 * sv + (1 - beta2) * g_v.cwiseProduct(g_v);
+    W -= rate * (mW / c1).cwiseQuotient(((sW / c2).cwiseSqrt().array() + eps).matrix());
+    b -= rate * (mb / c1).cwiseQuotient(((sb / c2).cwiseSqrt().array() + eps).matrix());
+    v -= rate * (mv / c1).cwiseQuotient(((sv / c2).cwiseSqrt().array() + eps).matrix());
+  }
+  for (Eigen::Index k = 0; k < h; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) w[static_cast<std::size_t>(k * genes + i)] = W(k, i);
+    w[static_cast<std::size_t>(k * genes + n)] = b(k);
+    w[static_cast<std::size_t>(k * genes + n + 1)] = v(k);
+  }
+}
+
+// One closed-loop episode of the networks, as the society runs it (bridge_driver.cpp and
+// ihu_unit.cpp: at tick t every IHU hears o(t-1), a sensor IHU its quantised reading in its
+// own slot; the actuators' levels become commands), recording what was read and heard and,
+// for DAgger, the script's command at every state.
+struct Episode {
+  std::vector<std::vector<double>> raw, heard, labels;
+  ihu::physics::BaseState base;
+  int paws = 0;
+  double fitness = 0;
+};
+
+Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<const ihu::physics::RobotModel>& model,
+                    const ihu::physics::Placement& placement, const ihu::physics::WorldSettings& settings,
+                    uint32_t ticks, std::vector<ihu::Network>& networks, const std::vector<double>& goal) {
+  const std::size_t n = robot.devices.size();
+  ihu::physics::World world(model, placement, settings);
+  for (auto& net : networks) net.reset();
+  std::vector<double> previous(n, 0.0), input(n), raw;
+  Episode e;
+  for (uint32_t t = 0; t < ticks; ++t) {
+    world.read_devices(raw);
+    const std::vector<int> expert = script_commands(robot, goal, raw);
+    std::vector<double> out(n);
+    std::vector<int> commands(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const DeviceInfo& d = robot.devices[i];
+      input = previous;
+      input[i] = d.kind == DeviceKind::kSensor ? ihu::quantise_sensor(d, raw[i]) : previous[i];
+      out[i] = ihu::quantise_output(d, networks[i].activate(input));
+      if (d.kind == DeviceKind::kActuator) commands[i] = static_cast<int>(ihu::command_of_level(out[i]));
+    }
+    e.raw.push_back(raw);
+    e.heard.push_back(out);
+    e.labels.push_back(scripted_outputs(robot, raw, expert));
+    world.command(commands);
+    world.step();
+    previous = out;
+  }
+  world.read_devices(raw);
+  e.base = world.base();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (robot.devices[i].type == ihu::schema::Device::CONTACT && raw[i] > 0.5) ++e.paws;
+  }
+  e.fitness = e.paws * e.base.z_m;  // the stand-up's (tasks/posture.hpp)
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Behaviour cloning of the IHU society to the scripted stand-up (docs/stand_up.md)"};
+  std::filesystem::path experiment_file = "experiments/aibo_stand_up.pbtxt", out_file;
+  int dagger = 10, epochs = 3000;
+  uint64_t seed = 1;
+  cli.add_option("--experiment", experiment_file, "a stand-up experiment: robot, network, episode, physics");
+  cli.add_option("--out", out_file, "write the cloned society here as a champion");
+  cli.add_option("--dagger", dagger, "DAgger rounds after the first fit")->check(CLI::Range(0, 1000));
+  cli.add_option("--epochs", epochs, "Adam epochs per fit")->check(CLI::Range(1, 1000000));
+  cli.add_option("--seed", seed, "the networks' initial weights");
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    const auto root = ihu::default_robots_root();
+    ihu::schema::Experiment experiment = ihu::evolver::load_experiment(experiment_file, root);
+    if (experiment.task().name() != "stand_up") {
+      throw ihu::InputError(experiment_file.string(), "task.name", "clone_society clones the stand-up only",
+                            experiment.task().name());
+    }
+    const ihu::RobotDescription robot = ihu::load_robot(root, experiment.robot());
+    const ihu::NetworkShape shape = ihu::evolver::network_shape(experiment, robot);
+    if (shape.kind != ihu::NetworkKind::kFeedForward) {
+      throw ihu::InputError(experiment_file.string(), "network.kind", "clone_society fits feed-forward networks",
+                            "RECURRENT");
+    }
+    const auto model = ihu::physics::build_robot_model(robot);
+    const ihu::EpisodeStart start = ihu::evolver::default_episode(experiment, robot);
+    ihu::physics::Placement placement;
+    placement.pose = &robot.pose(start.pose);
+    placement.place = start.place;
+    placement.x_m = start.x_m;
+    placement.y_m = start.y_m;
+    placement.yaw_rad = start.yaw_rad;
+    const ihu::physics::WorldSettings settings{start.control_period_s, start.substeps, start.physics};
+    const std::size_t n = robot.devices.size();
+    std::vector<double> goal(n, NAN);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const auto& j : robot.pose("stand").joint()) {
+        if (robot.devices[i].kind == DeviceKind::kActuator && j.joint() == robot.spec.device(static_cast<int>(i)).joint()) {
+          goal[i] = j.position_rad();
+        }
+      }
+    }
+
+    // the demonstration
+    Samples samples;
+    {
+      ihu::physics::World world(model, placement, settings);
+      std::vector<std::vector<double>> raw, heard;
+      std::vector<double> r;
+      for (uint32_t t = 0; t < start.ticks; ++t) {
+        world.read_devices(r);
+        const std::vector<int> c = script_commands(robot, goal, r);
+        raw.push_back(r);
+        heard.push_back(scripted_outputs(robot, r, c));
+        world.command(c);
+        world.step();
+      }
+      world.read_devices(r);
+      int paws = 0;
+      for (std::size_t i = 0; i < n; ++i) paws += robot.devices[i].type == ihu::schema::Device::CONTACT && r[i] > 0.5;
+      std::printf("script: %u ticks from %s: trunk %.4f m, %d paws, fitness %.5f\n", start.ticks, start.pose.c_str(),
+                  world.base().z_m, paws, paws * world.base().z_m);
+      append(samples, robot, raw, heard, heard);
+    }
+
+    // the networks, from small random weights
+    ihu::esp::Rng rng(seed);
+    std::vector<std::vector<double>> weights(n, std::vector<double>(static_cast<std::size_t>(shape.weight_count())));
+    for (auto& w : weights) {
+      for (double& x : w) x = rng.uniform(-0.5, 0.5);
+    }
+    std::vector<ihu::Network> networks;
+    Episode last;
+    for (int round = 0; round <= dagger; ++round) {
+      networks.clear();
+      int right = 0, total = 0, actuator_right = 0, actuator_total = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        fit(weights[i], shape.hidden, samples.inputs[i], samples.targets[i], epochs);
+        networks.emplace_back(shape, weights[i]);
+        const DeviceInfo& d = robot.devices[i];
+        for (Eigen::Index t = 0; t < samples.inputs[i].rows(); ++t) {
+          const Eigen::VectorXd row = samples.inputs[i].row(t).transpose();
+          const double said = ihu::quantise_output(d, networks.back().activate(std::vector<double>(row.data(), row.data() + row.size())));
+          const double want = samples.targets[i](t);
+          const bool ok = d.kind == DeviceKind::kActuator ? ihu::actuator_command(said) == ihu::actuator_command(want)
+                                                          : std::abs(said - want) <= 0.5 / ihu::sensor_steps(d) + 1e-12;
+          right += ok ? 1 : 0;
+          ++total;
+          if (d.kind == DeviceKind::kActuator) {
+            actuator_right += ok ? 1 : 0;
+            ++actuator_total;
+          }
+        }
+      }
+      last = closed_loop(robot, model, placement, settings, start.ticks, networks, goal);
+      std::printf("round %d: %ld samples per IHU; fit: %.1f %% of the actuators' commands, %.1f %% of the sensors' "
+                  "levels; closed loop: trunk %.4f m, %d paws, fitness %.5f\n",
+                  round, static_cast<long>(samples.inputs[0].rows()), 100.0 * actuator_right / actuator_total,
+                  100.0 * (right - actuator_right) / (total - actuator_total), last.base.z_m, last.paws, last.fitness);
+      std::fflush(stdout);
+      if (round < dagger) append(samples, robot, last.raw, last.heard, last.labels);
+    }
+
+    // how far from a search's start the fit lies: ESP draws weights from [-1, 1] here
+    double largest = 0, squares = 0;
+    std::size_t count = 0;
+    for (const auto& w : weights) {
+      for (double x : w) {
+        largest = std::max(largest, std::abs(x));
+        squares += x * x;
+        ++count;
+      }
+    }
+    std::printf("weights: %zu, root mean square %.3f, largest |w| %.3f\n", count, std::sqrt(squares / static_cast<double>(count)), largest);
+
+    // the same networks through the society's own code, and as a champion
+    ihu::evolver::LoadedChampion champion;
+    champion.robot = robot;
+    champion.shape = shape;
+    const std::vector<int> hidden(n, shape.hidden);
+    champion.champion = ihu::evolver::make_champion(experiment, robot, shape, weights, hidden, last.fitness, 0);
+    ihu::InProcessBus bus;
+    ihu::evolver::InProcessSociety society(bus, robot, ihu::parse_wiring(experiment.wiring(), "wiring"), 0);
+    ihu::evolver::Farm farm(bus, ihu::evolver::FarmOptions{robot.name});
+    farm.wait_for_societies(1);
+    const ihu::EpisodeResult r = farm.run({ihu::evolver::champion_request(champion, start)}).front();
+    std::printf("in-process society: fitness %.17g, trunk %.4f m, %g paws (the tool's loop: %.17g)\n", r.fitness,
+                r.measurement("final_height_m"), r.measurement("contacts_down"), last.fitness);
+    if (r.fitness != last.fitness) {
+      std::cerr << "clone_society: the society's fitness differs from the tool's loop" << std::endl;
+      return 1;
+    }
+    champion.champion.set_fitness(r.fitness);
+    if (!out_file.empty()) {
+      ihu::write_text_proto(out_file, champion.champion);
+      std::printf("champion: %s\n", out_file.string().c_str());
+    }
+    return 0;
+  } catch (const ihu::InputError& e) {
+    std::cerr << "clone_society: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "clone_society: " << e.what() << std::endl;
+    return 1;
+  }
+}
