@@ -38,6 +38,6 @@ ihu_warnings(physics_study)
 
 # Behaviour cloning of the society to the scripted stand-up (docs/stand_up.md).
 add_executable(clone_society clone_society.cpp)
-target_link_libraries(clone_society PRIVATE ihu::composer Eigen3::Eigen CLI11::CLI11)
+target_link_libraries(clone_society PRIVATE ihu::scripted_motion ihu::composer Eigen3::Eigen CLI11::CLI11)
 set_target_properties(clone_society PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 ihu_warnings(clone_society)

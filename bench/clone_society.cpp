@@ -1,18 +1,22 @@
 // Behaviour cloning of the IHU society (issue 16, docs/stand_up.md "Can the society express
-// it?"): fits the 31 IHU networks by supervised learning to a scripted stand-up, then runs the
-// cloned society closed-loop. It separates a search failure from a limit of the architecture:
+// it?"): fits the 31 IHU networks by supervised learning to a scripted stand-up or crawl, then
+// runs the cloned society closed-loop. It separates a search failure from a limit of the architecture:
 // if networks of the experiment's shape, each hearing only what it hears in the society, can
 // be fitted to get the robot up, the stand-up is expressible and the optimiser's failure is
 // the search's.
 //   clone_society [--experiment experiments/aibo_stand_up.pbtxt] [--out FILE.pbtxt]
 //                 [--dagger 10] [--epochs 3000] [--seed 1]
-// The demonstration: every servo stepping straight toward Sony's stand angles from the
-// experiment's start (the scripted stand-up of tests/aibo_model_test.cpp, one command step per
-// tick), for the experiment's episode. What each IHU hears at tick t is what it would hear in
+// The demonstration, by the experiment's task: for the stand-up, every servo stepping straight
+// toward Sony's stand angles from the experiment's start (the scripted stand-up of
+// tests/aibo_model_test.cpp, one command step per tick); for the walk, the rule-keeping crawl of
+// docs/walk.md on the experiment's robot (bench/scripted_motion.hpp CrawlScript: the 12.5 mm/s
+// crawl on raw paw switches, or the 26.8 mm/s one where the experiment debounces them over 2
+// ticks), judged under all four rules; each for the experiment's episode. What each IHU hears at tick t is what it would hear in
 // the society if every IHU had said at t-1 what the script makes it say: an actuator IHU the
 // level of its scripted command (0, 0.5, 1), a sensor IHU its quantised reading; a sensor IHU
 // hears its own reading in its own slot. Each network (the experiment's: 31 inputs, 8 logistic
-// hidden units, one logistic output, no output bias) is fitted to those pairs by Adam on the
+// hidden units, one logistic output, no output bias; a recurrent one with its recurrent weights
+// at 0) is fitted to those pairs by Adam on the
 // squared error (actuator targets 1/6, 1/2, 5/6: the middles of the thirds the IHU maps to
 // down, hold, up; sensor targets their levels). A cloned society drifts from the states it was
 // shown; --dagger N then runs it closed-loop N times, labels every state it visits with the
@@ -35,6 +39,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Dense>
 
+#include "bench/scripted_motion.hpp"
 #include "evolver_node/champion.hpp"
 #include "evolver_node/composer.hpp"
 #include "evolver_node/esp/rng.hpp"
@@ -43,6 +48,7 @@
 #include "physics_node/robot_model.hpp"
 #include "physics_node/world.hpp"
 #include "society/inprocess_bus.hpp"
+#include "tasks/task.hpp"
 #include "society/network.hpp"
 #include "society/quantisation.hpp"
 #include "society/input_error.hpp"
@@ -78,6 +84,63 @@ std::vector<double> scripted_outputs(const ihu::RobotDescription& robot, const s
   }
   return o;
 }
+
+// The demonstration's policy: the script's commands at tick t for the world's readings (an
+// actuator reads its target), so that a state a cloned society visits can be labelled too.
+class Expert {
+ public:
+  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e) : robot_(robot) {
+    if (e.task().name() == "walk") {
+      ihu::scripted::Crawl c;
+      if (e.task().contact_debounce_ticks() == 1) {  // docs/walk.md: the raw switches' crawl
+        c.cycle_s = 3.2;
+        c.front_back = -0.35;
+        c.front_front = -0.05;
+        c.rear_front = -0.45;
+        c.rear_back = -0.15;
+        c.lift = 0.2;
+        c.surge = 0.1;
+      } else {  // the fastest on switches debounced over 2 ticks
+        c.cycle_s = 1.6;
+        c.front_back = -0.2;
+        c.front_front = 0.1;
+        c.rear_front = -0.6;
+        c.rear_back = -0.3;
+        c.lift = 0.2;
+        c.sway = 0.2;
+        c.surge = 0.1;
+      }
+      c.paw_debounce_ticks = e.task().contact_debounce_ticks();
+      crawl_ = std::make_unique<ihu::scripted::CrawlScript>(robot, c, e.control_period_s());
+      what_ = "the crawl of docs/walk.md (cycle " + std::to_string(c.cycle_s).substr(0, 3) + " s)";
+      return;
+    }
+    stand_.assign(robot.devices.size(), NAN);
+    for (std::size_t i = 0; i < robot.devices.size(); ++i) {
+      for (const auto& j : robot.pose("stand").joint()) {
+        if (robot.devices[i].kind == DeviceKind::kActuator && j.joint() == robot.spec.device(static_cast<int>(i)).joint()) {
+          stand_[i] = j.position_rad();
+        }
+      }
+    }
+    what_ = "every servo stepping toward Sony's stand";
+  }
+  std::vector<int> commands(int t, const std::vector<double>& raw) const {
+    if (!crawl_) return script_commands(robot_, stand_, raw);
+    std::vector<double> goals;
+    std::vector<int> c;
+    crawl_->goals(t, goals);
+    ihu::scripted::crawl_commands(goals, raw, c);
+    return c;
+  }
+  const std::string& what() const { return what_; }
+
+ private:
+  const ihu::RobotDescription& robot_;
+  std::vector<double> stand_;
+  std::unique_ptr<ihu::scripted::CrawlScript> crawl_;
+  std::string what_;
+};
 
 // One training pair per IHU and tick: its inputs and its target.
 struct Samples {
@@ -122,17 +185,24 @@ void append(Samples& s, const ihu::RobotDescription& robot, const std::vector<st
   }
 }
 
-// Fits one feed-forward network (the society's layout: per hidden unit its input weights, its
-// bias, its output weight) to (x, y) by full-batch Adam on the mean squared error, from `w`.
-void fit(std::vector<double>& w, int hidden, const Eigen::MatrixXd& x, const Eigen::VectorXd& y, int epochs) {
-  const Eigen::Index n = x.cols(), m = x.rows(), h = hidden;
-  const Eigen::Index genes = n + 2;
+// Fits one network (the society's layout, docs/network.md: per hidden unit its input weights,
+// its bias, [its recurrent weights,] its output weight) to (x, y) by full-batch Adam on the mean
+// squared error, from `w`. A recurrent network is fitted with its recurrent weights at 0: a
+// feed-forward map is one of the networks of its shape.
+void fit(std::vector<double>& w, const ihu::NetworkShape& shape, const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
+         int epochs) {
+  const Eigen::Index n = x.cols(), m = x.rows(), h = shape.hidden;
+  const Eigen::Index genes = shape.neuron_genes();
+  const Eigen::Index out_at = genes - 1;  // the output weight closes each neuron's genes
+  for (Eigen::Index k = 0; k < h; ++k) {
+    for (Eigen::Index r = n + 1; r < out_at; ++r) w[static_cast<std::size_t>(k * genes + r)] = 0;
+  }
   Eigen::MatrixXd W(h, n);  // input weights
   Eigen::VectorXd b(h), v(h);
   for (Eigen::Index k = 0; k < h; ++k) {
     for (Eigen::Index i = 0; i < n; ++i) W(k, i) = w[static_cast<std::size_t>(k * genes + i)];
     b(k) = w[static_cast<std::size_t>(k * genes + n)];
-    v(k) = w[static_cast<std::size_t>(k * genes + n + 1)];
+    v(k) = w[static_cast<std::size_t>(k * genes + out_at)];
   }
   const double rate = 0.01, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
   Eigen::MatrixXd mW = Eigen::MatrixXd::Zero(h, n), sW = mW;
@@ -161,7 +231,7 @@ void fit(std::vector<double>& w, int hidden, const Eigen::MatrixXd& x, const Eig
   for (Eigen::Index k = 0; k < h; ++k) {
     for (Eigen::Index i = 0; i < n; ++i) w[static_cast<std::size_t>(k * genes + i)] = W(k, i);
     w[static_cast<std::size_t>(k * genes + n)] = b(k);
-    w[static_cast<std::size_t>(k * genes + n + 1)] = v(k);
+    w[static_cast<std::size_t>(k * genes + out_at)] = v(k);
   }
 }
 
@@ -171,14 +241,14 @@ void fit(std::vector<double>& w, int hidden, const Eigen::MatrixXd& x, const Eig
 // for DAgger, the script's command at every state.
 struct Episode {
   std::vector<std::vector<double>> raw, heard, labels;
+  std::vector<double> z_m;  // the trunk's height after every tick
   ihu::physics::BaseState base;
   int paws = 0;
-  double fitness = 0;
 };
 
 Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<const ihu::physics::RobotModel>& model,
                     const ihu::physics::Placement& placement, const ihu::physics::WorldSettings& settings,
-                    uint32_t ticks, std::vector<ihu::Network>& networks, const std::vector<double>& goal) {
+                    uint32_t ticks, std::vector<ihu::Network>& networks, const Expert& expert_policy) {
   const std::size_t n = robot.devices.size();
   ihu::physics::World world(model, placement, settings);
   for (auto& net : networks) net.reset();
@@ -186,7 +256,7 @@ Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<co
   Episode e;
   for (uint32_t t = 0; t < ticks; ++t) {
     world.read_devices(raw);
-    const std::vector<int> expert = script_commands(robot, goal, raw);
+    const std::vector<int> expert = expert_policy.commands(static_cast<int>(t), raw);
     std::vector<double> out(n);
     std::vector<int> commands(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -201,6 +271,7 @@ Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<co
     e.labels.push_back(scripted_outputs(robot, raw, expert));
     world.command(commands);
     world.step();
+    e.z_m.push_back(world.base().z_m);
     previous = out;
   }
   world.read_devices(raw);
@@ -208,7 +279,6 @@ Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<co
   for (std::size_t i = 0; i < n; ++i) {
     if (robot.devices[i].type == ihu::schema::Device::CONTACT && raw[i] > 0.5) ++e.paws;
   }
-  e.fitness = e.paws * e.base.z_m;  // the stand-up's (tasks/posture.hpp)
   return e;
 }
 
@@ -228,18 +298,15 @@ int main(int argc, char** argv) {
   try {
     const auto root = ihu::default_robots_root();
     ihu::schema::Experiment experiment = ihu::evolver::load_experiment(experiment_file, root);
-    if (experiment.task().name() != "stand_up") {
-      throw ihu::InputError(experiment_file.string(), "task.name", "clone_society clones the stand-up only",
+    if (experiment.task().name() != "stand_up" && experiment.task().name() != "walk") {
+      throw ihu::InputError(experiment_file.string(), "task.name", "clone_society clones the stand-up or the walk",
                             experiment.task().name());
     }
     const ihu::RobotDescription robot = ihu::load_robot(root, experiment.robot());
     const ihu::NetworkShape shape = ihu::evolver::network_shape(experiment, robot);
-    if (shape.kind != ihu::NetworkKind::kFeedForward) {
-      throw ihu::InputError(experiment_file.string(), "network.kind", "clone_society fits feed-forward networks",
-                            "RECURRENT");
-    }
     const auto model = ihu::physics::build_robot_model(robot);
-    const ihu::EpisodeStart start = ihu::evolver::default_episode(experiment, robot);
+    ihu::EpisodeStart start = ihu::evolver::default_episode(experiment, robot);
+    start.rules = (1u << ihu::tasks::task_rule_count(experiment.task().name())) - 1;  // every rule the task has
     ihu::physics::Placement placement;
     placement.pose = &robot.pose(start.pose);
     placement.place = start.place;
@@ -248,14 +315,33 @@ int main(int argc, char** argv) {
     placement.yaw_rad = start.yaw_rad;
     const ihu::physics::WorldSettings settings{start.control_period_s, start.substeps, start.physics};
     const std::size_t n = robot.devices.size();
-    std::vector<double> goal(n, NAN);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (const auto& j : robot.pose("stand").joint()) {
-        if (robot.devices[i].kind == DeviceKind::kActuator && j.joint() == robot.spec.device(static_cast<int>(i)).joint()) {
-          goal[i] = j.position_rad();
-        }
-      }
-    }
+    const Expert expert(robot, experiment);
+    // the society's own verdict on a set of networks: the bridge, 31 IhuUnits and the farm
+    ihu::InProcessBus bus;
+    ihu::evolver::InProcessSociety society(bus, robot, ihu::parse_wiring(experiment.wiring(), "wiring"), 0);
+    ihu::evolver::Farm farm(bus, ihu::evolver::FarmOptions{robot.name});
+    farm.wait_for_societies(1);
+    ihu::evolver::LoadedChampion champion;
+    champion.robot = robot;
+    champion.shape = shape;
+    const std::vector<int> hidden(n, shape.hidden);
+    const auto in_society = [&](const std::vector<std::vector<double>>& w) {
+      champion.champion = ihu::evolver::make_champion(experiment, robot, shape, w, hidden, 0, 0);
+      if (start.rules != 0) champion.champion.set_rules(start.rules);
+      return farm.run({ihu::evolver::champion_request(champion, start)}).front();
+    };
+    const auto describe = [&](const ihu::EpisodeResult& r) {
+      char text[200];
+      std::snprintf(text, sizeof text, "fitness %.5f, trunk %.4f m, %g paws down, forward %.3f m in %u ticks%s",
+                    r.fitness, r.measurement("final_height_m"), r.measurement("contacts_down"),
+                    r.measurement("forward_m"), r.ticks,
+                    r.measurement("broken_rule", 0) > 0
+                        ? (", rule " + std::to_string(static_cast<int>(r.measurement("broken_rule"))) + " broken at tick " +
+                           std::to_string(static_cast<int>(r.measurement("broken_tick"))))
+                              .c_str()
+                        : "");
+      return std::string(text);
+    };
 
     // the demonstration
     Samples samples;
@@ -265,17 +351,14 @@ int main(int argc, char** argv) {
       std::vector<double> r;
       for (uint32_t t = 0; t < start.ticks; ++t) {
         world.read_devices(r);
-        const std::vector<int> c = script_commands(robot, goal, r);
+        const std::vector<int> c = expert.commands(static_cast<int>(t), r);
         raw.push_back(r);
         heard.push_back(scripted_outputs(robot, r, c));
         world.command(c);
         world.step();
       }
-      world.read_devices(r);
-      int paws = 0;
-      for (std::size_t i = 0; i < n; ++i) paws += robot.devices[i].type == ihu::schema::Device::CONTACT && r[i] > 0.5;
-      std::printf("script: %u ticks from %s: trunk %.4f m, %d paws, fitness %.5f\n", start.ticks, start.pose.c_str(),
-                  world.base().z_m, paws, paws * world.base().z_m);
+      std::printf("script: %s, %u ticks from %s (its world, no society): trunk %.4f m, forward %.3f m\n",
+                  expert.what().c_str(), start.ticks, start.pose.c_str(), world.base().z_m, world.base().x_m);
       append(samples, robot, raw, heard, heard);
     }
 
@@ -287,11 +370,12 @@ int main(int argc, char** argv) {
     }
     std::vector<ihu::Network> networks;
     Episode last;
+    ihu::EpisodeResult verdict;
     for (int round = 0; round <= dagger; ++round) {
       networks.clear();
       int right = 0, total = 0, actuator_right = 0, actuator_total = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        fit(weights[i], shape.hidden, samples.inputs[i], samples.targets[i], epochs);
+        fit(weights[i], shape, samples.inputs[i], samples.targets[i], epochs);
         networks.emplace_back(shape, weights[i]);
         const DeviceInfo& d = robot.devices[i];
         for (Eigen::Index t = 0; t < samples.inputs[i].rows(); ++t) {
@@ -308,11 +392,12 @@ int main(int argc, char** argv) {
           }
         }
       }
-      last = closed_loop(robot, model, placement, settings, start.ticks, networks, goal);
+      last = closed_loop(robot, model, placement, settings, start.ticks, networks, expert);
+      verdict = in_society(weights);
       std::printf("round %d: %ld samples per IHU; fit: %.1f %% of the actuators' commands, %.1f %% of the sensors' "
-                  "levels; closed loop: trunk %.4f m, %d paws, fitness %.5f\n",
+                  "levels; closed loop: %s\n",
                   round, static_cast<long>(samples.inputs[0].rows()), 100.0 * actuator_right / actuator_total,
-                  100.0 * (right - actuator_right) / (total - actuator_total), last.base.z_m, last.paws, last.fitness);
+                  100.0 * (right - actuator_right) / (total - actuator_total), describe(verdict).c_str());
       std::fflush(stdout);
       if (round < dagger) append(samples, robot, last.raw, last.heard, last.labels);
     }
@@ -329,23 +414,15 @@ int main(int argc, char** argv) {
     }
     std::printf("weights: %zu, root mean square %.3f, largest |w| %.3f\n", count, std::sqrt(squares / static_cast<double>(count)), largest);
 
-    // the same networks through the society's own code, and as a champion
-    ihu::evolver::LoadedChampion champion;
-    champion.robot = robot;
-    champion.shape = shape;
-    const std::vector<int> hidden(n, shape.hidden);
-    champion.champion = ihu::evolver::make_champion(experiment, robot, shape, weights, hidden, last.fitness, 0);
-    ihu::InProcessBus bus;
-    ihu::evolver::InProcessSociety society(bus, robot, ihu::parse_wiring(experiment.wiring(), "wiring"), 0);
-    ihu::evolver::Farm farm(bus, ihu::evolver::FarmOptions{robot.name});
-    farm.wait_for_societies(1);
-    const ihu::EpisodeResult r = farm.run({ihu::evolver::champion_request(champion, start)}).front();
-    std::printf("in-process society: fitness %.17g, trunk %.4f m, %g paws (the tool's loop: %.17g)\n", r.fitness,
-                r.measurement("final_height_m"), r.measurement("contacts_down"), last.fitness);
-    if (r.fitness != last.fitness) {
-      std::cerr << "clone_society: the society's fitness differs from the tool's loop" << std::endl;
+    // the tool's loop ran what the society runs: the same trunk height at the society's last
+    // tick, to the bit (the walk ends an episode at its first broken rule)
+    if (verdict.ticks < 1 || verdict.ticks > last.z_m.size() ||
+        verdict.measurement("final_height_m") != last.z_m[verdict.ticks - 1]) {
+      std::cerr << "clone_society: the society's episode differs from the tool's loop" << std::endl;
       return 1;
     }
+    const ihu::EpisodeResult& r = verdict;
+    std::printf("in-process society: fitness %.17g; %s\n", r.fitness, describe(r).c_str());
     champion.champion.set_fitness(r.fitness);
     if (!out_file.empty()) {
       ihu::write_text_proto(out_file, champion.champion);

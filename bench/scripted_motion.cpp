@@ -191,6 +191,80 @@ double support_margin(std::vector<Point> support, const Point& p) {
   return inside ? nearest : -nearest;
 }
 
+struct CrawlScript::Impl {
+  Impl(const RobotDescription& r, const Crawl& crawl, double period) : robot(r), c(crawl), period_s(period) {}
+  const RobotDescription& robot;
+  Crawl c;
+  double period_s;
+  // the lateral sequence: each leg's phase offset in the cycle
+  const std::vector<std::pair<std::string, double>> legs = {{"lf", 0.0}, {"rh", 0.25}, {"rf", 0.5}, {"lh", 0.75}};
+  std::vector<Leg> kinematics;
+  std::vector<std::array<std::size_t, 3>> joints;  // device index of each leg's J1, J2, J3
+};
+
+CrawlScript::CrawlScript(const RobotDescription& robot, const Crawl& c, double control_period_s)
+    : impl_(std::make_unique<Impl>(robot, c, control_period_s)) {
+  Impl& s = *impl_;
+  if (c.cartesian) {
+    const auto urdf = urdf::parseURDF(robot.urdf_xml);
+    for (const auto& [leg, offset] : s.legs) s.kinematics.emplace_back(*urdf, leg);
+  }
+  for (const auto& [leg, offset] : s.legs) {
+    std::array<std::size_t, 3> j{};
+    for (int k = 0; k < 3; ++k) {
+      const int i = robot.device_index(leg + "_j" + std::to_string(k + 1));
+      if (i < 0) throw std::runtime_error("scripted crawl: robot " + robot.name + " has no device " + leg + "_j" + std::to_string(k + 1));
+      j[static_cast<std::size_t>(k)] = static_cast<std::size_t>(i);
+    }
+    s.joints.push_back(j);
+  }
+}
+
+CrawlScript::~CrawlScript() = default;
+
+void CrawlScript::goals(int t, std::vector<double>& out) const {
+  const Impl& s = *impl_;
+  const Crawl& c = s.c;
+  out.assign(s.robot.devices.size(), std::nan(""));
+  const double time = t * s.period_s + c.start_phase * c.cycle_s;
+  const double grow = c.grow_cycles > 0 ? std::min(1.0, t * s.period_s / (c.grow_cycles * c.cycle_s)) : 1.0;
+  for (std::size_t l = 0; l < s.legs.size(); ++l) {
+    const auto& [leg, offset] = s.legs[l];
+    const double phase = std::fmod(time / c.cycle_s + 1.0 - offset, 1.0);
+    const bool front = leg[1] == 'f';
+    if (c.cartesian) {
+      const btVector3 q =
+          cartesian_goals(c, s.kinematics[l], phase, std::fmod(time / c.cycle_s, 1.0), t * s.period_s / c.cycle_s);
+      for (int j = 0; j < 3; ++j) out[s.joints[l][static_cast<std::size_t>(j)]] = q[j];
+      continue;
+    }
+    // u: 0 at the end of stance (foot back), 1 at the end of swing (foot forward)
+    const double u = phase < c.swing ? phase / c.swing : 1 - (phase - c.swing) / (1 - c.swing);
+    double j1 = front ? c.front_back + (c.front_front - c.front_back) * u
+                      : c.rear_back + (c.rear_front - c.rear_back) * u;
+    double j3 = kStandJ3 + (phase < c.swing ? c.lift * std::sin(kPi * phase / c.swing) : 0.0);
+    // trunk shift: to the right while a left leg swings (LH, LF: phases 0.75-1.2), to the
+    // left while a right leg does (RH, RF: 0.25-0.7); back while a front leg swings
+    const double cycle_phase = std::fmod(time / c.cycle_s, 1.0);
+    const double right = std::cos(2 * kPi * (cycle_phase - 0.975));
+    const double back = std::cos(4 * kPi * (cycle_phase - 0.1));
+    const bool left = leg[0] == 'l';
+    double j2 = kStandJ2 + (left ? 1 : -1) * c.sway * right;
+    j1 += (front ? 1 : -1) * c.surge * back;  // a foot forward moves the trunk back
+    out[s.joints[l][0]] = kStandJ1 + grow * (j1 - kStandJ1);
+    out[s.joints[l][1]] = kStandJ2 + grow * (j2 - kStandJ2);
+    out[s.joints[l][2]] = kStandJ3 + grow * (j3 - kStandJ3);
+  }
+}
+
+void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands) {
+  commands.assign(goals.size(), 0);
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    if (std::isnan(goals[i])) continue;
+    commands[i] = goals[i] > targets[i] + 0.025 ? 1 : goals[i] < targets[i] - 0.025 ? -1 : 0;
+  }
+}
+
 CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
                        const Crawl& c, double seconds, const physics::WorldSettings& settings, bool trace) {
   physics::World world = stand_world(robot, model, settings);
@@ -209,15 +283,8 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
       }
     }
   }
-  const std::vector<std::pair<std::string, double>> legs = {
-      {"lf", 0.0}, {"rh", 0.25}, {"rf", 0.5}, {"lh", 0.75}};
-  std::vector<Leg> kinematics;
-  if (c.cartesian) {
-    const auto urdf = urdf::parseURDF(robot.urdf_xml);
-    for (const auto& [leg, offset] : legs) {
-      kinematics.emplace_back(*urdf, leg);
-    }
-  }
+  const CrawlScript script(robot, c, settings.control_period_s);
+  std::vector<double> goal;
   std::vector<int> commands(devices.size(), 0);
   std::vector<double> raw;
   std::vector<std::array<double, 3>> centres;
@@ -225,50 +292,9 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
   double x0 = 0, y0 = 0, yaw0 = 0, height = 0;
   CrawlOutcome out;
   for (int t = 0; t < ticks && !rules.broken(); ++t) {
-    const double time = t * settings.control_period_s + c.start_phase * c.cycle_s;
-    const double grow =
-        c.grow_cycles > 0
-            ? std::min(1.0, t * settings.control_period_s / (c.grow_cycles * c.cycle_s))
-            : 1.0;
-    for (std::size_t l = 0; l < legs.size(); ++l) {
-      const auto& [leg, offset] = legs[l];
-      const double phase = std::fmod(time / c.cycle_s + 1.0 - offset, 1.0);
-      const bool front = leg[1] == 'f';
-      if (c.cartesian) {
-        const btVector3 q =
-            cartesian_goals(c, kinematics[l], phase, std::fmod(time / c.cycle_s, 1.0),
-                            t * settings.control_period_s / c.cycle_s);
-        for (int j = 0; j < 3; ++j) {
-          const auto i =
-              static_cast<std::size_t>(robot.device_index(leg + "_j" + std::to_string(j + 1)));
-          commands[i] = q[j] > target[i] + 0.025 ? 1 : q[j] < target[i] - 0.025 ? -1 : 0;
-          target[i] += 0.05 * commands[i];
-        }
-        continue;
-      }
-      // u: 0 at the end of stance (foot back), 1 at the end of swing (foot forward)
-      const double u = phase < c.swing ? phase / c.swing : 1 - (phase - c.swing) / (1 - c.swing);
-      double j1 = front ? c.front_back + (c.front_front - c.front_back) * u
-                        : c.rear_back + (c.rear_front - c.rear_back) * u;
-      double j3 = kStandJ3 + (phase < c.swing ? c.lift * std::sin(kPi * phase / c.swing) : 0.0);
-      // trunk shift: to the right while a left leg swings (LH, LF: phases 0.75-1.2), to the
-      // left while a right leg does (RH, RF: 0.25-0.7); back while a front leg swings
-      const double cycle_phase = std::fmod(time / c.cycle_s, 1.0);
-      const double right = std::cos(2 * kPi * (cycle_phase - 0.975));
-      const double back = std::cos(4 * kPi * (cycle_phase - 0.1));
-      const bool left = leg[0] == 'l';
-      double j2 = kStandJ2 + (left ? 1 : -1) * c.sway * right;
-      j1 += (front ? 1 : -1) * c.surge * back;  // a foot forward moves the trunk back
-      j1 = kStandJ1 + grow * (j1 - kStandJ1);
-      j2 = kStandJ2 + grow * (j2 - kStandJ2);
-      j3 = kStandJ3 + grow * (j3 - kStandJ3);
-      for (const auto& [joint, goal] :
-           {std::pair{leg + "_j1", j1}, std::pair{leg + "_j2", j2}, std::pair{leg + "_j3", j3}}) {
-        const auto i = static_cast<std::size_t>(robot.device_index(joint));
-        commands[i] = goal > target[i] + 0.025 ? 1 : goal < target[i] - 0.025 ? -1 : 0;
-        target[i] += 0.05 * commands[i];
-      }
-    }
+    script.goals(t, goal);
+    crawl_commands(goal, target, commands);
+    for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
     for (int command : commands) out.steps += static_cast<std::size_t>(std::abs(command));
     world.command(commands);
     world.step();

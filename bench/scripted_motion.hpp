@@ -87,6 +87,23 @@ struct CrawlOutcome {
   std::size_t steps = 0;  // servo steps commanded (0.05 rad each)
 };
 
+// A crawl's joint goals tick by tick: the script run_crawl follows (and what a cloned society
+// is taught, bench/clone_society.cpp).
+class CrawlScript {
+ public:
+  CrawlScript(const RobotDescription& robot, const Crawl& c, double control_period_s);
+  ~CrawlScript();
+  // every actuator's goal angle (rad) at tick t; NaN for the devices it leaves alone
+  void goals(int t, std::vector<double>& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+// One command step toward each goal: +1 / -1 where the target is more than 0.025 rad (half
+// the Aibo's step) below / above it, else 0; 0 where the goal is NaN.
+void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands);
+
 // One crawl from Sony's stand for `seconds`, judged by the walk's four rules (it stops at the
 // first broken one); `trace` prints every tick's paws, height, tilt and support margin.
 CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
