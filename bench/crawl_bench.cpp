@@ -4,6 +4,9 @@
 //   crawl_bench [--cycle-s 3] [--swing 0.2] [--front-j1 -0.3,0.1] [--rear-j1 -0.5,0.05]
 //               [--lift 0.3] [--sway 0] [--surge 0] [--seconds 20]
 //   crawl_bench [--robot aibo_ers7_soft_paws] [--paw-stiffness K --paw-damping D] ...
+//   crawl_bench ... [--interpolate-targets] [--paw-force-threshold N] [--substeps S]
+//                           the model-fidelity options (robot.proto ServoModel, ContactSwitch)
+//                           and the physics step; --scripted-stand-up: the stand-up instead
 //   crawl_bench --probe N   from the stand, each servo alone steps N x 0.05 rad: lost contacts
 //   crawl_bench --scan      a grid over cycle, stride, the legs' J1 offsets, knee bend, sway
 //                           and surge; prints every
@@ -184,7 +187,8 @@ int main(int argc, char** argv) {
   int climb = 0;
   unsigned climb_seed = 1;
   double climb_scale = 1;
-  double paw_stiffness = 0, paw_damping = 0;
+  double paw_stiffness = 0, paw_damping = 0, paw_force_n = 0;
+  bool interpolate_targets = false, stand_up = false;
   std::string robot_name = "aibo_ers7";
   cli.add_option("--cycle-s", c.cycle_s, "gait cycle (s)");
   cli.add_option("--swing", c.swing,
@@ -228,6 +232,14 @@ int main(int argc, char** argv) {
                  "the hill climb's step sizes times this (1: 0.2 s of cycle, 0.03 rad of J1)");
   cli.add_option("--robot", robot_name,
                  "an Aibo ERS-7 robot folder (aibo_ers7_soft_paws: compliant paws)");
+  cli.add_flag("--interpolate-targets", interpolate_targets,
+               "servo targets move over the period (robot.proto ServoModel.interpolate_targets)");
+  cli.add_option("--paw-force-threshold", paw_force_n,
+                 "paw switches close at this normal force, N (robot.proto ContactSwitch)")
+      ->check(CLI::Range(0.0, 1e6));
+  cli.add_flag("--scripted-stand-up", stand_up, "print the scripted stand-up from lying instead of a crawl");
+  cli.add_option("--substeps", settings.substeps, "physics substeps per 32 ms tick (default 16)")
+      ->check(CLI::Range(1, 10000));
   cli.add_option("--paw-stiffness", paw_stiffness,
                  "compliant paw pads: contact stiffness (N/m), with --paw-damping (default: the "
                  "robot file's)");
@@ -265,7 +277,16 @@ int main(int argc, char** argv) {
       contact->set_damping_n_s_m(paw_damping);
     }
   }
+  if (interpolate_targets) robot.spec.mutable_servo_model()->set_interpolate_targets(true);
+  if (paw_force_n > 0) robot.spec.mutable_contact_switch()->set_normal_force_threshold_n(paw_force_n);
   const auto model = ihu::physics::build_robot_model(robot);
+  if (stand_up) {
+    const ihu::scripted::StandUpOutcome up = ihu::scripted::scripted_stand_up(robot, model, settings);
+    std::printf("scripted stand-up after %.3f s: trunk z %.4f m, roll %.4f pitch %.4f rad; paws lf %d rf %d lh %d rh %d\n",
+                up.seconds, up.base.z_m, up.base.roll_rad, up.base.pitch_rad, up.paws[0], up.paws[1], up.paws[2],
+                up.paws[3]);
+    return 0;
+  }
   if (probe_steps > 0) {
     probe(robot, model, probe_steps);
     return 0;

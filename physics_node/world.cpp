@@ -95,14 +95,19 @@ struct World::Impl {
   std::vector<std::unique_ptr<btRigidBody>> statics;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
 
-  // per device: actuator target (device units) and motor, accelerometer state
+  // per device: actuator target (device units) and motor, accelerometer state; with
+  // servo_model.interpolate_targets the servo chases from_targets -> targets over the period
   std::vector<double> targets;
+  std::vector<double> from_targets;
+  bool interpolate = false;
+  double force_threshold_n = 0;  // contact_switch.normal_force_threshold_n
   std::vector<btMultiBodyJointMotor*> motors;
   std::vector<btVector3> point_velocity_m_s;  // world, at the end of the last step
   std::vector<btVector3> acceleration_m_s2;   // world, over the last step
 
   // per link: touched anything outside the robot at the end of the last step
   std::vector<char> link_touches;
+  std::vector<double> link_force_n;  // contact_switch: normal force per link, last step
   bool touched_obstacle = false;
   long long ticks = 0;
 
@@ -121,7 +126,7 @@ struct World::Impl {
   void build_robot(const Placement& placement);
   void build_devices();
 
-  void update_servos();
+  void update_servos(int substep);
   bool scan_contacts(bool record_links);
   void point_velocities(std::vector<btVector3>& out);
   double read(std::size_t device) const;
@@ -332,6 +337,7 @@ void World::Impl::build_robot(const Placement& placement) {
     }
   }
   link_touches.assign(links.size(), 0);
+  link_force_n.assign(links.size(), 0.0);
   scratch_omega.resize(links.size());
   scratch_vel.resize(links.size());
 }
@@ -340,6 +346,8 @@ void World::Impl::build_devices() {
   const std::vector<DeviceModel>& devices = model->devices();
   targets.assign(devices.size(), 0);
   motors.assign(devices.size(), nullptr);
+  interpolate = model->robot().spec.servo_model().interpolate_targets();
+  force_threshold_n = model->robot().spec.contact_switch().normal_force_threshold_n();
   acceleration_m_s2.assign(devices.size(), btVector3(0, 0, 0));
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const DeviceModel& d = devices[i];
@@ -362,19 +370,24 @@ void World::Impl::build_devices() {
       targets[i] = target;
     }
   }
+  from_targets = targets;
   point_velocities(point_velocity_m_s);
 }
 
-// position actuators: a velocity motor chasing the target, limited by max_speed
-void World::Impl::update_servos() {
+// position actuators: a velocity motor chasing the target (at substep `substep` of the period
+// its share of the way there, if interpolated), limited by max_speed
+void World::Impl::update_servos(int substep) {
   const std::vector<DeviceModel>& devices = model->devices();
   const double time_constant_s = std::max(kServoTimeConstant_s, dt_s);
+  const int substeps = std::max(settings.substeps, 1);
+  const double share = static_cast<double>(substep + 1) / substeps;
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const DeviceModel& d = devices[i];
     if (d.type != schema::Device::JOINT_POSITION) {
       continue;
     }
-    double speed = (targets[i] - body->getJointPos(d.link - 1)) / time_constant_s;
+    const double target = interpolate ? from_targets[i] + share * (targets[i] - from_targets[i]) : targets[i];
+    double speed = (target - body->getJointPos(d.link - 1)) / time_constant_s;
     if (d.max_speed > 0) {
       speed = clamp(speed, -d.max_speed, d.max_speed);
     }
@@ -387,6 +400,7 @@ void World::Impl::update_servos() {
 bool World::Impl::scan_contacts(bool record_links) {
   if (record_links) {
     std::fill(link_touches.begin(), link_touches.end(), 0);
+    std::fill(link_force_n.begin(), link_force_n.end(), 0.0);
   }
   bool box = false;
   const int manifolds = dispatcher->getNumManifolds();
@@ -397,6 +411,13 @@ bool World::Impl::scan_contacts(bool record_links) {
     if ((link0 < 0) == (link1 < 0)) {
       continue;  // robot with itself, or world with world
     }
+    const int link = link0 >= 0 ? link0 : link1;
+    if (record_links && force_threshold_n > 0) {
+      // a pressure switch: the normal force over the last step, summed per link below
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        link_force_n[static_cast<std::size_t>(link)] += manifold->getContactPoint(p).getAppliedImpulse() / dt_s;
+      }
+    }
     bool touching = false;
     for (int p = 0; p < manifold->getNumContacts() && !touching; ++p) {
       touching = manifold->getContactPoint(p).getDistance() <= kContactDistance_m;
@@ -404,14 +425,16 @@ bool World::Impl::scan_contacts(bool record_links) {
     if (!touching) {
       continue;
     }
-    const int link = link0 >= 0 ? link0 : link1;
     const btCollisionObject* other = link0 >= 0 ? manifold->getBody1() : manifold->getBody0();
     if (other->getUserIndex() == kBoxTag) {
       box = true;
     }
-    if (record_links) {
+    if (record_links && force_threshold_n <= 0) {
       link_touches[static_cast<std::size_t>(link)] = 1;
     }
+  }
+  if (record_links && force_threshold_n > 0) {
+    for (std::size_t l = 0; l < link_touches.size(); ++l) link_touches[l] = link_force_n[l] >= force_threshold_n ? 1 : 0;
   }
   return box;
 }
@@ -488,6 +511,7 @@ void World::command(const std::vector<int>& commands) {
   Impl& w = *impl_;
   const std::vector<DeviceModel>& devices = w.model->devices();
   const std::size_t n = std::min(commands.size(), devices.size());
+  w.from_targets = w.targets;  // this period's servo chase starts from the last targets
   for (std::size_t i = 0; i < n; ++i) {
     const DeviceModel& d = devices[i];
     if (!is_actuator(d.type) || commands[i] == 0) {
@@ -510,7 +534,7 @@ void World::step() {
   Impl& w = *impl_;
   w.touched_obstacle = false;
   for (int s = 0; s < std::max(w.settings.substeps, 1); ++s) {
-    w.update_servos();
+    w.update_servos(s);
     w.world->stepSimulation(w.dt_s, 0, w.dt_s);
     w.touched_obstacle = w.scan_contacts(false) || w.touched_obstacle;
   }

@@ -295,6 +295,13 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
                        exact_text(c.damping_n_s_m()));
     }
   }
+  {
+    const double f = spec.contact_switch().normal_force_threshold_n();
+    if (!(std::isfinite(f) && f >= 0 && f <= 1e6)) {
+      throw InputError(file, "contact_switch.normal_force_threshold_n", "must be finite, in [0, 1e6] N",
+                       exact_text(f));
+    }
+  }
   for (int i = 0; i < spec.world().box_size(); ++i) {
     const auto& b = spec.world().box(i);
     if (!(b.size_m().x() > 0 && b.size_m().y() > 0 && b.size_m().z() > 0)) {

@@ -392,6 +392,81 @@ TEST(AiboModel, ABlendedStartRestsOnTheGround) {
   }
 }
 
+// The model-fidelity options (robot.proto ServoModel, ContactSwitch): an interpolated servo
+// reaches the same target, more gently; a pressure switch closes under the paw's load and not
+// under a load it never carries.
+TEST(AiboModel, InterpolatedServosReachTheTargetMoreGently) {
+  const auto peak_speed = [](bool interpolate, double& final_angle) {
+    RobotDescription robot = aibo();
+    robot.spec.mutable_servo_model()->set_interpolate_targets(interpolate);
+    Placement placement;
+    placement.pose = &robot.pose("stand");
+    World world(build_robot_model(robot), placement, kSettings);
+    const std::size_t j = static_cast<std::size_t>(robot.device_index("lf_j1"));
+    std::vector<int> commands(robot.devices.size(), 0);
+    const std::vector<int> hold(robot.devices.size(), 0);
+    for (int t = 0; t < 30; ++t) {  // settle
+      world.command(hold);
+      world.step();
+    }
+    double previous = world.joint_position(j), peak = 0;
+    commands[j] = 1;
+    world.command(commands);
+    // one tick's motion, seen substep by substep through four one-substep worlds is not
+    // possible; the tick's average speed and the next ticks' tell the same
+    for (int t = 0; t < 4; ++t) {
+      world.step();
+      const double now = world.joint_position(j);
+      peak = std::max(peak, std::abs(now - previous) / 0.032);
+      previous = now;
+      world.command(hold);
+    }
+    final_angle = previous;
+    return peak;
+  };
+  double jump_angle = 0, smooth_angle = 0;
+  const double jump = peak_speed(false, jump_angle), smooth = peak_speed(true, smooth_angle);
+  std::printf("one 0.05 rad step of lf_j1: peak tick speed %.3f rad/s jumping, %.3f interpolated; angle after 4 "
+              "ticks %.4f / %.4f rad\n", jump, smooth, jump_angle, smooth_angle);
+  EXPECT_LT(smooth, jump);
+  EXPECT_NEAR(smooth_angle, jump_angle, 0.005);
+}
+
+TEST(AiboModel, APressureSwitchClosesUnderThePawsLoadOnly) {
+  // the paws that read 1 in Sony's stand after 2 s, for a range of thresholds: the stand's load
+  // is shared unevenly (a rigid trunk on four rigid legs is statically indeterminate)
+  const RobotDescription soft = load_robot(default_robots_root(), "aibo_ers7_soft_paws");
+  const auto paws_down = [&](double threshold, bool compliant = false) {
+    RobotDescription robot = compliant ? soft : aibo();
+    robot.spec.mutable_contact_switch()->set_normal_force_threshold_n(threshold);
+    Placement placement;
+    placement.pose = &robot.pose("stand");
+    World world(build_robot_model(robot), placement, kSettings);
+    const std::vector<int> hold(robot.devices.size(), 0);
+    for (int t = 0; t < 60; ++t) {
+      world.command(hold);
+      world.step();
+    }
+    std::vector<double> raw;
+    world.read_devices(raw);
+    std::string down;
+    for (const char* paw : {"lf_paw", "rf_paw", "lh_paw", "rh_paw"}) {
+      down += raw[static_cast<std::size_t>(robot.device_index(paw))] > 0.5 ? "1" : "0";
+    }
+    return down;
+  };
+  for (double threshold : {0.05, 0.25, 0.5, 1.0, 2.0, 4.0, 6.0, 8.0}) {
+    std::printf("pressure switches at %.2f N in the stand: lf rf lh rh %s rigid, %s compliant paws\n", threshold,
+                paws_down(threshold).c_str(), paws_down(threshold, true).c_str());
+  }
+  // the rigid stand rests on three paws (the fourth within the distance switch's 1 mm, unloaded)
+  const std::string rigid = paws_down(0.05);
+  EXPECT_EQ(std::count(rigid.begin(), rigid.end(), '1'), 3) << rigid;
+  EXPECT_EQ(paws_down(1.0, true), "1111");   // compliant pads share the 16 N
+  EXPECT_EQ(paws_down(100.0), "0000");       // no paw carries 100 N
+  EXPECT_EQ(paws_down(100.0, true), "0000");
+}
+
 // The stand-up task is reachable with the paper's actuation: from the lying pose, every servo
 // stepping straight toward Sony's stand angles brings the trunk up onto four paws within the
 // task's 10 s (313 ticks). A controller that gets there exists, so a crouch is not the model's

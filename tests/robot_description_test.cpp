@@ -159,6 +159,17 @@ TEST(RobotDescriptionTest, CompliantContactsNeedBothPositiveFigures) {
   EXPECT_NE(e.find("'-0.5'"), std::string::npos) << e;
 }
 
+TEST(RobotDescriptionTest, TheModelFidelityOptionsAreCheckedAndNamed) {
+  const std::string base = std::string(kSpec);
+  EXPECT_EQ(load_error(base + "servo_model { interpolate_targets: true }\ncontact_switch { normal_force_threshold_n: 1 }\n"),
+            "");
+  std::string e = load_error(base + "contact_switch { normal_force_threshold_n: -1 }\n");
+  EXPECT_NE(e.find("contact_switch.normal_force_threshold_n"), std::string::npos) << e;
+  EXPECT_NE(e.find("'-1'"), std::string::npos) << e;
+  e = load_error(base + "contact_switch { normal_force_threshold_n: nan }\n");
+  EXPECT_NE(e.find("contact_switch.normal_force_threshold_n"), std::string::npos) << e;
+}
+
 // A variant folder: the base's spec and URDF, this file merged over it.
 TEST(RobotDescriptionTest, AVariantExtendsItsBase) {
   ScratchDir dir("ihu_robot");
