@@ -86,9 +86,9 @@ void write_schedule_plot(const std::filesystem::path& run_dir, const std::string
   std::istringstream in(read_file(file));
   std::string line;
   std::getline(in, line);  // header
-  PlotSeries best{"generation's best, from its stage's start", "#1f77b4", {}};
-  PlotSeries task{"its best trial from the task's start", "#ff7f0e", {}};
-  PlotSeries champion{"champion (from the task's start)", "#2ca02c", {}};
+  PlotSeries best{"best, stage's start", "#1f77b4", {}};
+  PlotSeries task{"that trial, task's start", "#ff7f0e", {}};
+  PlotSeries champion{"champion, task's start", "#2ca02c", {}};
   PlotSeries stage{"stage", "#7f7f7f", {}};
   long first = -1;
   for (int row = 2; std::getline(in, line); ++row) {

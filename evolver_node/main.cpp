@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
       }
       if (std::filesystem::exists(plot_dir / "rules.csv"))
         ihu::evolver::write_rules_plot(plot_dir, plot_robot);
+      if (std::filesystem::exists(plot_dir / "schedule.csv"))
+        ihu::evolver::write_schedule_plot(plot_dir, plot_robot);
       return 0;
     }
     return ihu::evolver::run_evaluate(evaluate, std::cout);
