@@ -91,25 +91,9 @@ class Expert {
  public:
   Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e) : robot_(robot) {
     if (e.task().name() == "walk") {
-      ihu::scripted::Crawl c;
-      if (e.task().contact_debounce_ticks() == 1) {  // docs/walk.md: the raw switches' crawl
-        c.cycle_s = 3.2;
-        c.front_back = -0.35;
-        c.front_front = -0.05;
-        c.rear_front = -0.45;
-        c.rear_back = -0.15;
-        c.lift = 0.2;
-        c.surge = 0.1;
-      } else {  // the fastest on switches debounced over 2 ticks
-        c.cycle_s = 1.6;
-        c.front_back = -0.2;
-        c.front_front = 0.1;
-        c.rear_front = -0.6;
-        c.rear_back = -0.3;
-        c.lift = 0.2;
-        c.sway = 0.2;
-        c.surge = 0.1;
-      }
+      // docs/walk.md's rule-keeping crawl for the experiment's paw switches
+      ihu::scripted::Crawl c = e.task().contact_debounce_ticks() == 1 ? ihu::scripted::raw_switch_crawl()
+                                                                       : ihu::scripted::debounced_crawl();
       c.paw_debounce_ticks = e.task().contact_debounce_ticks();
       crawl_ = std::make_unique<ihu::scripted::CrawlScript>(robot, c, e.control_period_s());
       what_ = "the crawl of docs/walk.md (cycle " + std::to_string(c.cycle_s).substr(0, 3) + " s)";

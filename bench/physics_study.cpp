@@ -123,33 +123,6 @@ std::vector<std::string> split(const std::string& text) {
 
 WorldSettings settings_of(const Variant& v) { return WorldSettings{0.032, v.substeps, v.engine}; }
 
-// The two scripted crawls of docs/walk.md on the compliant paws: the one that keeps every rule
-// on raw paw switches (12.5 mm/s) and the fastest on switches debounced over 2 ticks.
-ihu::scripted::Crawl raw_switch_crawl() {
-  ihu::scripted::Crawl c;
-  c.cycle_s = 3.2;
-  c.front_back = -0.35;
-  c.front_front = -0.05;
-  c.rear_front = -0.45;
-  c.rear_back = -0.15;
-  c.lift = 0.2;
-  c.surge = 0.1;
-  return c;
-}
-ihu::scripted::Crawl debounced_crawl() {
-  ihu::scripted::Crawl c;
-  c.cycle_s = 1.6;
-  c.front_back = -0.2;
-  c.front_front = 0.1;
-  c.rear_front = -0.6;
-  c.rear_back = -0.3;
-  c.lift = 0.2;
-  c.sway = 0.2;
-  c.surge = 0.1;
-  c.paw_debounce_ticks = 2;
-  return c;
-}
-
 struct Champion {
   std::string file;
   ihu::evolver::LoadedChampion loaded;
@@ -202,8 +175,8 @@ Outcome measure(const Variant& v, const ihu::RobotDescription& rigid, const std:
   o.us_per_period = seconds_since(t0) * 1e6 / (625 + 313);
   o.stand_up_z_m = up.base.z_m;
   o.stand_up_paws = up.paws;
-  o.crawl_raw = ihu::scripted::run_crawl(soft, soft_model, raw_switch_crawl(), 20, settings);
-  o.crawl_debounced = ihu::scripted::run_crawl(soft, soft_model, debounced_crawl(), 20, settings);
+  o.crawl_raw = ihu::scripted::run_crawl(soft, soft_model, ihu::scripted::raw_switch_crawl(), 20, settings);
+  o.crawl_debounced = ihu::scripted::run_crawl(soft, soft_model, ihu::scripted::debounced_crawl(), 20, settings);
   o.champion_fitness = champion_fitness(champions, v);
   return o;
 }

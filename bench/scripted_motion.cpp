@@ -257,6 +257,32 @@ void CrawlScript::goals(int t, std::vector<double>& out) const {
   }
 }
 
+Crawl raw_switch_crawl() {
+  Crawl c;
+  c.cycle_s = 3.2;
+  c.front_back = -0.35;
+  c.front_front = -0.05;
+  c.rear_front = -0.45;
+  c.rear_back = -0.15;
+  c.lift = 0.2;
+  c.surge = 0.1;
+  return c;
+}
+
+Crawl debounced_crawl() {
+  Crawl c;
+  c.cycle_s = 1.6;
+  c.front_back = -0.2;
+  c.front_front = 0.1;
+  c.rear_front = -0.6;
+  c.rear_back = -0.3;
+  c.lift = 0.2;
+  c.sway = 0.2;
+  c.surge = 0.1;
+  c.paw_debounce_ticks = 2;
+  return c;
+}
+
 void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands) {
   commands.assign(goals.size(), 0);
   for (std::size_t i = 0; i < goals.size(); ++i) {

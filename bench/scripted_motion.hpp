@@ -100,6 +100,12 @@ class CrawlScript {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+// The two rule-keeping crawls of docs/walk.md on the compliant paws: the one that keeps every
+// rule on raw paw switches (12.5 mm/s), and the fastest on switches debounced over 2 ticks
+// (26.8 mm/s; paw_debounce_ticks 2).
+Crawl raw_switch_crawl();
+Crawl debounced_crawl();
+
 // One command step toward each goal: +1 / -1 where the target is more than 0.025 rad (half
 // the Aibo's step) below / above it, else 0; 0 where the goal is NaN.
 void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands);

@@ -359,14 +359,27 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     }
     out << std::endl;
   }
-  // the best team's society, as a request
-  const auto best_request = [&](const EpisodeStart& episode) {
+  // the best team's society, as a request (its episode to be set)
+  const auto best_team = [&] {
     EvaluationRequest r;
     r.kind = shape.kind;
     r.hidden = opt.best_hidden();
     r.weights = opt.best_networks();
-    r.episode = episode;
     return r;
+  };
+  // a team's mean fitness over `episodes` under the rules on now (the episodes counted)
+  const auto team_fitness = [&](EvaluationRequest team, const std::vector<EpisodeStart>& episodes) {
+    std::vector<EvaluationRequest> runs;
+    for (EpisodeStart s : episodes) {
+      s.rules = rules_on(experiment, fired);
+      team.episode = s;
+      runs.push_back(team);
+    }
+    const std::vector<EpisodeResult> results = evaluator.evaluate(runs);
+    double f = 0;
+    for (const auto& r : results) f += r.fitness;
+    summary.evaluations += results.size();
+    return f / static_cast<double>(results.size());
   };
   const auto champion_now = [&](int generation) {
     schema::Champion c = make_champion(experiment, robot, shape, opt.best_networks(), opt.best_hidden(),
@@ -416,21 +429,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
 
     // a schedule's stage before the last: the generation's best trial from the task's start
     double best_trial_task_fitness = fitness[best_trial];
+    const EvaluationRequest& best_trial_team = requests[best_trial * starts.size()];
     if (stage < stages) {
-      std::vector<EvaluationRequest> task_runs;
-      for (EpisodeStart s : generation_starts(experiment, robot, g)) {
-        s.rules = rules_on(experiment, fired);
-        EvaluationRequest r = requests[best_trial * starts.size()];
-        r.episode = s;
-        task_runs.push_back(r);
-      }
-      const std::vector<EpisodeResult> task_results = evaluator.evaluate(task_runs);
-      best_trial_task_fitness = 0;
-      for (const auto& r : task_results) best_trial_task_fitness += r.fitness;
-      best_trial_task_fitness /= static_cast<double>(task_results.size());
-      summary.evaluations += task_results.size();
+      best_trial_task_fitness = team_fitness(best_trial_team, generation_starts(experiment, robot, g));
     }
-    const EvaluationRequest best_trial_team = requests[best_trial * starts.size()];
 
     // the optimiser decides what counts as a new best; the champion file follows it, judged
     // from the task's own start under a schedule
@@ -514,16 +516,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
           line << "the task's own start, " << experiment.task().start(0).pose();
         }
         if (opt.has_best()) {
-          std::vector<EvaluationRequest> again;
-          for (EpisodeStart s : stage_starts(experiment, robot, g + 1, stage)) {
-            s.rules = rules_on(experiment, fired);
-            again.push_back(best_request(s));
-          }
-          const std::vector<EpisodeResult> rescored = evaluator.evaluate(again);
-          double f = 0;
-          for (const auto& r : rescored) f += r.fitness;
-          f /= static_cast<double>(rescored.size());
-          summary.evaluations += rescored.size();
+          const double f = team_fitness(best_team(), stage_starts(experiment, robot, g + 1, stage));
           line << "; the best team scores " << f << " from it (was " << opt.best_fitness() << ")";
           opt.rescore_best(f);
           if (stage == stages && f > champion_fitness) {
@@ -549,16 +542,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       line << "evolve: after generation " << g + 1 << " rule " << rule << " switched on (" << why
            << "); rules on: " << rules_text(rules_on(experiment, fired));
       if (opt.has_best()) {
-        std::vector<EvaluationRequest> again;
-        for (EpisodeStart s : generation_starts(experiment, robot, g + 1)) {
-          s.rules = rules_on(experiment, fired);
-          again.push_back(best_request(s));
-        }
-        const std::vector<EpisodeResult> rescored = evaluator.evaluate(again);
-        double f = 0;
-        for (const auto& r : rescored) f += r.fitness;
-        f /= static_cast<double>(rescored.size());
-        summary.evaluations += rescored.size();
+        const double f = team_fitness(best_team(), generation_starts(experiment, robot, g + 1));
         line << std::setprecision(6) << "; the best team scores " << f << " under them (was "
              << opt.best_fitness() << ")";
         opt.rescore_best(f);
