@@ -85,8 +85,10 @@ struct BridgeDriver::Odometry {
   std::vector<double> first_lift_tick;
   std::vector<double> last_reading;
   // how far the sensor IHUs' outputs were from the quantised readings they heard (each in
-  // [0, 1]), summed over sensors and ticks, and how many there were
+  // [0, 1]), summed over sensors and ticks, and how many there were; and per device, summed
+  // over ticks (actuators: 0)
   double relay_error = 0, relay_samples = 0;
+  std::vector<double> device_relay_error, device_relay_samples;
   bool first = true;
 };
 
@@ -431,9 +433,14 @@ void BridgeDriver::step() {
   Odometry& od = *odometry_;
   // a sensor IHU reports its reading (the paper): how far this tick's output was from the
   // reading it heard in this tick's frame
+  od.device_relay_error.resize(n_, 0.0);
+  od.device_relay_samples.resize(n_, 0.0);
   for (std::size_t i = 0; i < n_ && i < frame_.sensors.size(); ++i) {
     if (devices[i].kind != DeviceKind::kSensor) continue;
-    od.relay_error += std::fabs(outputs_[i] - quantise_sensor(devices[i], frame_.sensors[i]));
+    const double error = std::fabs(outputs_[i] - quantise_sensor(devices[i], frame_.sensors[i]));
+    od.relay_error += error;
+    od.device_relay_error[i] += error;
+    od.device_relay_samples[i] += 1;
     od.relay_samples += 1;
   }
   bridge_.advance(commands_, record_);
@@ -580,6 +587,13 @@ void BridgeDriver::finish(bool ok, const std::string& error) {
     result_.measurements.push_back({"contacts_down", down});
     result_.measurements.push_back(
         {"sensor_relay_error", od.relay_samples > 0 ? od.relay_error / od.relay_samples : 0.0});
+    // each sensor IHU's own mean error (issue 16's per-IHU credit)
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (devices[i].kind != DeviceKind::kSensor) continue;
+      const double samples = i < od.device_relay_samples.size() ? od.device_relay_samples[i] : 0.0;
+      result_.measurements.push_back(
+          {"relay_error_" + devices[i].name, samples > 0 ? od.device_relay_error[i] / samples : 0.0});
+    }
     for (std::size_t i = 0; i < n_ && i < od.last_reading.size(); ++i) {
       if (devices[i].type == schema::Device::CONTACT) {
         result_.measurements.push_back(

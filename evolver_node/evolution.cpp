@@ -377,6 +377,9 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
         << experiment.task().shaping().pose() << "' (" << shaping->joints.size() << " joints)";
     if (shaping->relay_weight > 0)
       out << " + " << shaping->relay_weight << " x (1 - sensor relay error)";
+    if (shaping->ihu_credit_weight > 0)
+      out << "; each IHU's neurons also get " << shaping->ihu_credit_weight
+          << " x its own part (joint term or 1 - relay error)";
     out << "; the champion is judged on the task's fitness alone" << std::endl;
   }
   if (has_rules) {
@@ -452,12 +455,19 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     const std::vector<EpisodeResult> results = evaluator.evaluate(requests);
     // what the optimiser ranks, and (shaped) the task's own fitness, per trial
     std::vector<double> fitness(trials, 0.0), task(trials, 0.0);
+    // task.shaping.ihu_credit_weight: each IHU's own part, per trial and IHU (ESP's neurons)
+    const bool ihu_credit = shaping && shaping->ihu_credit_weight > 0;
+    const auto nets = static_cast<std::size_t>(shape.inputs);
+    std::vector<double> credit(ihu_credit ? trials * nets : 0, 0.0);
     for (std::size_t i = 0; i < results.size(); ++i) {
-      fitness[i / starts.size()] += shaping ? shaping->fitness(results[i]) : results[i].fitness;
-      task[i / starts.size()] += results[i].fitness;
+      const std::size_t t = i / starts.size();
+      fitness[t] += shaping ? shaping->fitness(results[i]) : results[i].fitness;
+      task[t] += results[i].fitness;
+      if (ihu_credit) shaping->add_ihu_credit(results[i], std::span(credit).subspan(t * nets, nets));
     }
     for (double& f : fitness) f /= static_cast<double>(starts.size());
     for (double& f : task) f /= static_cast<double>(starts.size());
+    for (double& c : credit) c /= static_cast<double>(starts.size());
     std::size_t best_trial = 0;
     for (std::size_t t = 1; t < fitness.size(); ++t) {
       if (fitness[t] > fitness[best_trial]) best_trial = t;
@@ -483,7 +493,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     // from the task's own start under a schedule
     const bool had_best = opt.has_best();
     const double best_before = opt.best_fitness();
-    esp::GenerationStats stats = opt.tell(fitness);
+    esp::GenerationStats stats = ihu_credit ? opt.tell_credited(fitness, credit) : opt.tell(fitness);
     stats.generation = g + 1;
     const bool opt_improved = !had_best || opt.best_fitness() > best_before;
     bool improved = opt_improved;

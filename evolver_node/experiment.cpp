@@ -238,6 +238,13 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     require_range(file, at + "weight", sh.weight(), 1e-12, 1e6);
     require_range(file, at + "min_scale_rad", sh.min_scale_rad(), 1e-6, 1e3);
     require_range(file, at + "relay_weight", sh.relay_weight(), 0.0, 1e6);
+    require_range(file, at + "ihu_credit_weight", sh.ihu_credit_weight(), 0.0, 1e6);
+    if (sh.ihu_credit_weight() > 0 && optimizer_name(e) != "esp") {
+      throw InputError(file, at + "ihu_credit_weight",
+                       "needs ESP (" + optimizer_label(optimizer_name(e)) +
+                           " credits whole trials, not an IHU's part of one)",
+                       str(sh.ihu_credit_weight()));
+    }
     if (e.task().has_start_schedule() || e.task().rule_switch_size() > 0) {
       throw InputError(file, at + "pose",
                        "set beside task.start_schedule or task.rule_switch (one way of helping the "
@@ -572,14 +579,33 @@ std::vector<EpisodeStart> generation_starts(const schema::Experiment& e,
   return starts;
 }
 
+double FitnessShaping::joint_term(const EpisodeResult& r, const Joint& j) const {
+  const double angle = r.measurement(j.measurement, NAN);
+  if (std::isnan(angle)) return NAN;
+  return std::fmax(lowest_term, 1.0 - std::fabs(angle - j.pose_rad) / j.scale_rad);
+}
+
 double FitnessShaping::closeness(const EpisodeResult& r) const {
   double sum = 0;
   for (const Joint& j : joints) {
-    const double angle = r.measurement(j.measurement, NAN);
-    if (std::isnan(angle)) continue;
-    sum += std::fmax(lowest_term, 1.0 - std::fabs(angle - j.pose_rad) / j.scale_rad);
+    const double term = joint_term(r, j);
+    if (!std::isnan(term)) sum += term;
   }
   return joints.empty() ? 0.0 : sum / static_cast<double>(joints.size());
+}
+
+void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const {
+  for (std::size_t i = 0; i < ihu_credit.size() && i < credit.size(); ++i) {
+    const IhuCredit& c = ihu_credit[i];
+    double part = 0;
+    if (c.joint >= 0) {
+      const double term = joint_term(r, joints[static_cast<std::size_t>(c.joint)]);
+      part = std::isnan(term) ? 0.0 : term;
+    } else if (!c.relay_measurement.empty()) {
+      part = 1.0 - r.measurement(c.relay_measurement, 1);
+    }
+    credit[i] += ihu_credit_weight * part;
+  }
 }
 
 std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
@@ -591,6 +617,7 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
   s.weight = c.weight();
   s.relay_weight = c.relay_weight();
   s.lowest_term = from_start ? -1.0 : 0.0;
+  std::vector<std::string> joint_names;  // of s.joints
   const schema::Pose& start = robot.pose(default_episode(e, robot).pose);
   for (const auto& j : robot.pose(c.pose()).joint()) {
     for (std::size_t i = 0; i < robot.devices.size(); ++i) {
@@ -607,6 +634,23 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         }
       }
       s.joints.push_back({"final_" + d.name + "_rad", j.position_rad(), scale});
+      joint_names.push_back(j.joint());
+    }
+  }
+  s.ihu_credit_weight = c.ihu_credit_weight();
+  if (s.ihu_credit_weight > 0) {
+    for (std::size_t i = 0; i < robot.devices.size(); ++i) {
+      const DeviceInfo& d = robot.devices[i];
+      FitnessShaping::IhuCredit credit;
+      if (d.kind == DeviceKind::kSensor) {
+        credit.relay_measurement = "relay_error_" + d.name;
+      } else {
+        const std::string& joint = robot.spec.device(static_cast<int>(i)).joint();
+        for (std::size_t k = 0; k < joint_names.size(); ++k) {
+          if (!joint.empty() && joint_names[k] == joint) credit.joint = static_cast<int>(k);
+        }
+      }
+      s.ihu_credit.push_back(credit);
     }
   }
   return s;

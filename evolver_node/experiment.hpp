@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,13 +88,24 @@ struct FitnessShaping {
     double pose_rad = 0;
     double scale_rad = 1;
   };
+  // What one IHU's neurons are credited with beside the trial's fitness (ihu_credit_weight):
+  // its joint's term (an actuator of a pose joint), 1 - its relay error (a sensor), or nothing.
+  struct IhuCredit {
+    int joint = -1;                 // index into `joints`
+    std::string relay_measurement;  // relay_error_<sensor>
+  };
   double weight = 0;
   double relay_weight = 0;  // x (1 - sensor_relay_error)
   double lowest_term = 0;   // a joint's term is at least this (0, or -1 for START_DISTANCE)
   std::vector<Joint> joints;
-  // the mean over the joints of max(lowest_term, 1 - |final angle - pose angle| / scale) (a
-  // missing measurement counts 0)
+  double ihu_credit_weight = 0;
+  std::vector<IhuCredit> ihu_credit;  // per IHU (network), in device order
+  // max(lowest_term, 1 - |final angle - pose angle| / scale); NaN for a missing measurement
+  double joint_term(const EpisodeResult& r, const Joint& j) const;
+  // the mean over the joints of joint_term (a missing measurement counts 0)
   double closeness(const EpisodeResult& r) const;
+  // ihu_credit_weight x each IHU's own part, added to `credit` (one value per IHU)
+  void add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const;
   // what the optimiser ranks: the task's fitness + weight x closeness
   // + relay_weight x (1 - the result's sensor_relay_error)
   double fitness(const EpisodeResult& r) const {

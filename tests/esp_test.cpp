@@ -474,5 +474,48 @@ TEST(EspTest, RejectsUnusableSizes) {
   EXPECT_THROW(esp.tell(std::vector<double>(3)), std::invalid_argument);
 }
 
+// Per-network credit (issue 16's per-IHU credit): with every trial's fitness the same, only the
+// credit can select, and it selects only in the network it is given to; the best team and the
+// statistics follow the fitness alone.
+TEST(EspTest, NetworkCreditSelectsOnlyTheNeuronsOfItsNetwork) {
+  EspParams p = small();
+  p.adapt_size = false;
+  p.stagnation = 1000;  // no burst: recombination alone
+  Esp esp(p, 2, 4, 5);
+  const auto error = [&](int network) {  // mean squared distance of its neurons' genes to 1.5
+    double sum = 0;
+    int genes = 0;
+    const int first = esp.first_subpopulation(network);
+    for (int s = first; s < first + esp.hidden(network); ++s) {
+      for (int k = 0; k < p.subpopulation_size; ++k) {
+        for (double w : esp.neuron(s, k)) {
+          sum += (w - 1.5) * (w - 1.5);
+          ++genes;
+        }
+      }
+    }
+    return sum / genes;
+  };
+  const double before0 = error(0), before1 = error(1);
+  for (int g = 0; g < 40; ++g) {
+    const std::vector<double> flat(esp.trials().size(), 1.0);
+    std::vector<double> credit;
+    for (const Team& t : esp.trials()) {
+      double e = 0;
+      for (double w : esp.network_weights(t, 0)) e += (w - 1.5) * (w - 1.5);
+      credit.push_back(1.0 / (1.0 + e));  // network 0
+      credit.push_back(0.0);              // network 1
+    }
+    const GenerationStats& st = esp.tell(flat, credit);
+    EXPECT_EQ(st.best, 1.0);
+    EXPECT_EQ(st.mean, 1.0);
+  }
+  EXPECT_EQ(esp.best_fitness(), 1.0);
+  EXPECT_LT(error(0), 0.1 * before0);
+  EXPECT_GT(error(1), 0.5 * before1);
+  EXPECT_THROW(esp.tell(std::vector<double>(esp.trials().size(), 1.0), std::vector<double>(3, 0.0)),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ihu::esp

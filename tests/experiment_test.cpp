@@ -204,6 +204,34 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   EXPECT_DOUBLE_EQ(with_relay.fitness(relaying), 0.25 + 1.0 + 2 * 0.75);
   EXPECT_DOUBLE_EQ(with_relay.fitness(at_pose), 0.25 + 1.0);
 
+  // ihu_credit_weight: an actuator IHU of a pose joint is credited with its joint's term, a
+  // sensor IHU with 1 - its own relay error (none measured: 0), the rest nothing
+  schema::Experiment credited = relayed;
+  credited.mutable_task()->mutable_shaping()->set_ihu_credit_weight(3);
+  const FitnessShaping with_credit = *fitness_shaping(credited, aibo);
+  ASSERT_EQ(with_credit.ihu_credit.size(), aibo.devices.size());
+  EpisodeResult part = far;  // joints 6 and 7 at least twice lying's distance off the pose
+  part.measurements.push_back({"relay_error_lh_j1_angle", 0.1});
+  part.measurements.push_back({"relay_error_acc_z", 0.5});
+  std::vector<double> credit(aibo.devices.size(), 1.0);
+  with_credit.add_ihu_credit(part, credit);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const std::string& name = aibo.devices[i].name;
+    const std::string final_angle = "final_" + name + "_angle_rad";
+    double own = 0;  // a sensor without a relay error measured
+    if (aibo.devices[i].kind == DeviceKind::kActuator) {
+      const bool off_pose = final_angle == with_credit.joints[6].measurement ||
+                            final_angle == with_credit.joints[7].measurement;
+      own = off_pose ? 3 * -1.0 : 3 * 1.0;
+    } else if (name == "lh_j1_angle") {
+      own = 3 * 0.9;
+    } else if (name == "acc_z") {
+      own = 3 * 0.5;
+    }
+    EXPECT_DOUBLE_EQ(credit[i], 1.0 + own) << name;
+  }
+  EXPECT_DOUBLE_EQ(with_credit.fitness(part), with_relay.fitness(part));  // the trial's own
+
   const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
     schema::Experiment k = e;
     set(k);
@@ -222,6 +250,16 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_weight(0);
             }).find("task.shaping.weight"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(-1);
+            }).find("task.shaping.ihu_credit_weight"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(1);
+              k.clear_esp();
+              k.mutable_optimizer()->mutable_cmaes();
+            }).find("task.shaping.ihu_credit_weight: needs ESP (CMA-ES credits whole trials"),
             std::string::npos);
   EXPECT_NE(refusal([](schema::Experiment& k) {
               auto* sc = k.mutable_task()->mutable_start_schedule();

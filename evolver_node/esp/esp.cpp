@@ -149,10 +149,17 @@ std::vector<double> Esp::network_weights(const Team& team, int network) const {
   return w;
 }
 
-const GenerationStats& Esp::tell(std::span<const double> fitness) {
+const GenerationStats& Esp::tell(std::span<const double> fitness,
+                                 std::span<const double> network_credit) {
   if (fitness.size() != trials_.size()) {
     throw std::invalid_argument("ESP tell: " + std::to_string(trials_.size()) +
                                 " fitness values expected, got " + std::to_string(fitness.size()));
+  }
+  const std::size_t nets = static_cast<std::size_t>(networks_);
+  if (!network_credit.empty() && network_credit.size() != trials_.size() * nets) {
+    throw std::invalid_argument("ESP tell: " + std::to_string(trials_.size() * nets) +
+                                " network credits expected, got " +
+                                std::to_string(network_credit.size()));
   }
   stats_ = GenerationStats{};
   stats_.generation = generation_;
@@ -198,13 +205,20 @@ const GenerationStats& Esp::tell(std::span<const double> fitness) {
   const std::size_t subpops = population_.size();
   std::vector<std::vector<double>> sum(subpops, std::vector<double>(n, 0.0));
   std::vector<std::vector<int>> count(subpops, std::vector<int>(n, 0));
+  std::vector<std::size_t> network_of(subpops);
+  for (int net = 0; net < networks_; ++net) {
+    for (int h = 0; h < hidden(net); ++h)
+      network_of[static_cast<std::size_t>(first_subpopulation(net) + h)] = static_cast<std::size_t>(net);
+  }
   for (std::size_t t = 0; t < trials_.size(); ++t) {
     for (std::size_t s = 0; s < subpops; ++s) {
       const auto k = static_cast<std::size_t>(trials_[t].neuron[s]);
+      const double credit =
+          fitness[t] + (network_credit.empty() ? 0.0 : network_credit[t * nets + network_of[s]]);
       if (!params_.best_credit) {
-        sum[s][k] += fitness[t];
-      } else if (count[s][k] == 0 || fitness[t] > sum[s][k]) {
-        sum[s][k] = fitness[t];
+        sum[s][k] += credit;
+      } else if (count[s][k] == 0 || credit > sum[s][k]) {
+        sum[s][k] = credit;
       }
       ++count[s][k];
     }

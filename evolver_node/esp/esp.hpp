@@ -159,7 +159,12 @@ class Esp {
   int team_hidden(const Team& team, int network) const;
 
   // One fitness per trial, in trial order; ends the generation and draws the next trials.
-  const GenerationStats& tell(std::span<const double> fitness);
+  // `network_credit`, empty or one value per trial and network (trial t, network n at
+  // t * networks() + n), is added to trial t's fitness where it is credited to network n's
+  // neurons (issue 16's per-IHU credit, docs/stand_up.md); the best team, stagnation and the
+  // statistics follow `fitness` alone. A lesion generation ignores it.
+  const GenerationStats& tell(std::span<const double> fitness,
+                              std::span<const double> network_credit = {});
 
   double best_fitness() const { return best_fitness_; }
   bool has_best() const { return has_best_; }

@@ -25,6 +25,11 @@ class EspOptimizer : public Optimizer {
   }
   bool testing_generation() const override { return esp_.lesion_generation(); }
   const GenerationStats& tell(std::span<const double> fitness) override { return esp_.tell(fitness); }
+  bool credits_networks() const override { return true; }
+  const GenerationStats& tell_credited(std::span<const double> fitness,
+                                       std::span<const double> network_credit) override {
+    return esp_.tell(fitness, network_credit);
+  }
   bool has_best() const override { return esp_.has_best(); }
   double best_fitness() const override { return esp_.best_fitness(); }
   const std::vector<std::vector<double>>& best_networks() const override { return esp_.best_networks(); }

@@ -5,6 +5,14 @@
 
 namespace ihu::optimizer {
 
+const GenerationStats& Optimizer::tell_credited(std::span<const double> fitness,
+                                                std::span<const double> network_credit) {
+  if (!network_credit.empty()) {
+    throw std::logic_error(name() + " credits no part of a trial to a network");
+  }
+  return tell(fitness);
+}
+
 FlatOptimizer::FlatOptimizer(const Genome& genome) : genome_(genome) {
   if (genome.networks < 1 || genome.hidden < 1 || genome.neuron.head < 0 || genome.neuron.tail < 0 ||
       genome.unit_genes() < 1) {

@@ -58,6 +58,14 @@ class Optimizer {
 
   // One fitness per trial, in trial order; ends the generation and draws the next trials.
   virtual const GenerationStats& tell(std::span<const double> fitness) = 0;
+  // Whether the optimiser credits parts of a trial to each network (ESP's neurons), so that
+  // tell_credited means something.
+  virtual bool credits_networks() const { return false; }
+  // tell, with `network_credit[t * networks() + n]` added to trial t's fitness where it is
+  // credited to network n's parts (esp::Esp::tell). Throws std::logic_error where
+  // credits_networks() is false and the credit is not empty.
+  virtual const GenerationStats& tell_credited(std::span<const double> fitness,
+                                               std::span<const double> network_credit);
 
   virtual bool has_best() const = 0;
   virtual double best_fitness() const = 0;
