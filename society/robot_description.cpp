@@ -52,6 +52,88 @@ void check_tree(const std::string& file, const urdf::ModelInterface& urdf) {
   }
 }
 
+// Every number of the URDF the models read is finite, and those that are sizes, masses,
+// inertias, efforts, speeds, damping or friction are not negative.
+void check_urdf_numbers(const std::string& file, const urdf::ModelInterface& urdf) {
+  const auto finite = [&](const std::string& field, double v) {
+    if (!std::isfinite(v)) throw InputError(file, field, "must be a finite number", num(v));
+  };
+  const auto not_negative = [&](const std::string& field, double v) {
+    finite(field, v);
+    if (v < 0) throw InputError(file, field, "must not be negative", num(v));
+  };
+  const auto pose = [&](const std::string& field, const urdf::Pose& p) {
+    finite(field + ".xyz.x", p.position.x);
+    finite(field + ".xyz.y", p.position.y);
+    finite(field + ".xyz.z", p.position.z);
+    for (double q : {p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w})
+      finite(field + ".rpy", q);
+  };
+  for (const auto& [name, link] : urdf.links_) {
+    const std::string at = "link[" + name + "]";
+    if (link->inertial) {
+      const urdf::Inertial& in = *link->inertial;
+      pose(at + ".inertial.origin", in.origin);
+      not_negative(at + ".inertial.mass", in.mass);
+      not_negative(at + ".inertial.inertia.ixx", in.ixx);
+      not_negative(at + ".inertial.inertia.iyy", in.iyy);
+      not_negative(at + ".inertial.inertia.izz", in.izz);
+      finite(at + ".inertial.inertia.ixy", in.ixy);
+      finite(at + ".inertial.inertia.ixz", in.ixz);
+      finite(at + ".inertial.inertia.iyz", in.iyz);
+    }
+    for (std::size_t c = 0; c < link->collision_array.size(); ++c) {
+      const urdf::Collision& col = *link->collision_array[c];
+      const std::string cat = at + ".collision[" + std::to_string(c) + "]";
+      pose(cat + ".origin", col.origin);
+      if (!col.geometry) continue;
+      switch (col.geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*col.geometry);
+          not_negative(cat + ".geometry.box.size.x", b.dim.x);
+          not_negative(cat + ".geometry.box.size.y", b.dim.y);
+          not_negative(cat + ".geometry.box.size.z", b.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
+          not_negative(cat + ".geometry.cylinder.radius", cy.radius);
+          not_negative(cat + ".geometry.cylinder.length", cy.length);
+          break;
+        }
+        case urdf::Geometry::SPHERE:
+          not_negative(cat + ".geometry.sphere.radius",
+                       static_cast<const urdf::Sphere&>(*col.geometry).radius);
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  for (const auto& [name, joint] : urdf.joints_) {
+    const std::string at = "joint[" + name + "]";
+    pose(at + ".origin", joint->parent_to_joint_origin_transform);
+    finite(at + ".axis.x", joint->axis.x);
+    finite(at + ".axis.y", joint->axis.y);
+    finite(at + ".axis.z", joint->axis.z);
+    if (joint->limits) {
+      finite(at + ".limit.lower", joint->limits->lower);
+      finite(at + ".limit.upper", joint->limits->upper);
+      not_negative(at + ".limit.effort", joint->limits->effort);
+      not_negative(at + ".limit.velocity", joint->limits->velocity);
+      if (joint->limits->lower > joint->limits->upper) {
+        throw InputError(file, at + ".limit.lower", "must not exceed the upper limit " +
+                                                        num(joint->limits->upper),
+                         num(joint->limits->lower));
+      }
+    }
+    if (joint->dynamics) {
+      not_negative(at + ".dynamics.damping", joint->dynamics->damping);
+      not_negative(at + ".dynamics.friction", joint->dynamics->friction);
+    }
+  }
+}
+
 // Catches urdfdom's console messages so a parse error becomes part of our one-line error.
 class FirstUrdfError : public console_bridge::OutputHandler {
  public:
@@ -245,13 +327,16 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
     urdf = urdf::parseURDF(robot.urdf_xml);
     urdf_error = errors.first();
   }
-  if (!urdf) {
+  // urdfdom returns a model even after some errors (a mass of "nan" is "not a float": it drops
+  // the link's inertial and goes on), so any error it reported refuses the file
+  if (!urdf || !urdf_error.empty()) {
     throw InputError(robot.urdf_file.string(), "robot",
                      "malformed URDF: " + (urdf_error.empty() ? std::string("urdfdom refused it") : urdf_error),
                      spec.urdf());
   }
 
   check_tree(robot.urdf_file.string(), *urdf);
+  check_urdf_numbers(robot.urdf_file.string(), *urdf);
 
   if (spec.device_size() == 0 || spec.device_size() > 64) {
     throw InputError(file, "device", "a robot needs 1 to 64 devices",

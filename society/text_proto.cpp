@@ -5,6 +5,7 @@
 #include <google/protobuf/text_format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -28,7 +29,55 @@ class FirstError : public google::protobuf::io::ErrorCollector {
   std::string message_;
 };
 
+// The first non-finite double or float in `m`, as "field.sub[2].x" and its value; empty if none.
+bool first_non_finite(const google::protobuf::Message& m, const std::string& prefix,
+                      std::string& field, double& value) {
+  using google::protobuf::FieldDescriptor;
+  const google::protobuf::Reflection& r = *m.GetReflection();
+  std::vector<const FieldDescriptor*> fields;
+  r.ListFields(m, &fields);  // the fields that are set, in field-number order
+  for (const FieldDescriptor* f : fields) {
+    const std::string name = prefix + f->name();
+    const int n = f->is_repeated() ? r.FieldSize(m, f) : 1;
+    for (int i = 0; i < n; ++i) {
+      const std::string at = f->is_repeated() ? name + "[" + std::to_string(i) + "]" : name;
+      double v = 0;
+      switch (f->cpp_type()) {
+        case FieldDescriptor::CPPTYPE_DOUBLE:
+          v = f->is_repeated() ? r.GetRepeatedDouble(m, f, i) : r.GetDouble(m, f);
+          break;
+        case FieldDescriptor::CPPTYPE_FLOAT:
+          v = f->is_repeated() ? r.GetRepeatedFloat(m, f, i) : r.GetFloat(m, f);
+          break;
+        case FieldDescriptor::CPPTYPE_MESSAGE: {
+          const auto& sub = f->is_repeated() ? r.GetRepeatedMessage(m, f, i) : r.GetMessage(m, f);
+          if (first_non_finite(sub, at + ".", field, value)) return true;
+          continue;
+        }
+        default:
+          continue;
+      }
+      if (!std::isfinite(v)) {
+        field = at;
+        value = v;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
+
+void require_finite(const std::string& file, const google::protobuf::Message& message) {
+  std::string field;
+  double value = 0;
+  if (first_non_finite(message, "", field, value)) {
+    std::ostringstream v;
+    v << value;
+    throw InputError(file, field, "must be a finite number", v.str());
+  }
+}
 
 std::string read_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -48,6 +97,7 @@ void parse_text_proto(const std::filesystem::path& file, google::protobuf::Messa
   if (!parser.ParseFromString(text, &message)) {
     throw InputError(file.string() + ":" + errors.message());
   }
+  require_finite(file.string(), message);
 }
 
 void write_file_atomically(const std::filesystem::path& file, const std::string& bytes) {

@@ -75,6 +75,49 @@ TEST(BadInputTest, MalformedUrdfAndDeviceFile) {
                         {"broken/robot.pbtxt:", "wheels"});
 }
 
+// Numbers that are not numbers (nan, inf) or out of their range, in every file a robot is
+// made of: one line naming the file, the field and the value, in the binaries that load it.
+TEST(BadInputTest, NonFiniteAndNegativeNumbersInRobotFilesAndUrdfsAreRefused) {
+  ScratchDir dir("ihu_nonfinite_robot");
+  const std::string spec = [] {
+    std::string s = testing::read_text(testing::source_dir() / "robots/two_wheeled/robot.pbtxt");
+    s.replace(s.find("name: \"two_wheeled\""), 19, "name: \"broken\"");
+    return s;
+  }();
+  const std::string urdf = testing::read_text(testing::source_dir() / "robots/two_wheeled/robot.urdf");
+  const std::string env = "IHU_ROBOTS_DIR=" + dir.path().string();
+  const auto refused = [&](const std::string& robot_text, const std::string& urdf_text,
+                           const std::vector<std::string>& needles) {
+    write_text(dir / "broken/robot.pbtxt", robot_text);
+    write_text(dir / "broken/robot.urdf", urdf_text);
+    for (const char* binary : {"physics_node", "ihu_node"}) {
+      std::vector<std::string> args{"--robot", "broken", "--society", "0"};
+      if (std::string(binary) == "ihu_node") args = {"--robot", "broken", "--device", "left_wheel", "--society", "0"};
+      expect_one_clear_line(run(binary, args, {env}), needles);
+    }
+  };
+  const auto with = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  refused(with(spec, "z_m: 0.010", "z_m: nan"), urdf,
+          {"broken/robot.pbtxt", "pose[0].z_m", "must be a finite number", "'nan'"});
+  refused(with(spec, "max_effort: 0.005", "max_effort: inf"), urdf,
+          {"broken/robot.pbtxt", "].max_effort", "'inf'"});
+  // urdfdom's own parser calls "nan" not a float (and would go on without the link's mass), and
+  // an "inf" in a vector no double; the other checks are the project's
+  refused(spec, with(urdf, "<mass value=\"0.060\"/>", "<mass value=\"nan\"/>"),
+          {"broken/robot.urdf", "malformed URDF", "mass [nan] is not a float"});
+  refused(spec, with(urdf, "<mass value=\"0.060\"/>", "<mass value=\"-0.06\"/>"),
+          {"broken/robot.urdf", "link[base_link].inertial.mass", "must not be negative", "'-0.06'"});
+  refused(spec, with(urdf, "ixx=\"1.58e-05\"", "ixx=\"-1.58e-05\""),
+          {"broken/robot.urdf", "link[base_link].inertial.inertia.ixx", "must not be negative"});
+  refused(spec, with(urdf, "<origin xyz=\"0 0 0.008\"/>", "<origin xyz=\"0 inf 0.008\"/>"),
+          {"broken/robot.urdf", "malformed URDF", "[inf]"});
+  refused(spec, with(urdf, "radius=\"0.0275\"", "radius=\"-0.0275\""),
+          {"broken/robot.urdf", "link[base_link].collision[0].geometry.cylinder.radius"});
+}
+
 TEST(BadInputTest, ConfigWithUnknownFieldOrValueOutOfRange) {
   ScratchDir dir("ihu_bad_config");
   // the shipped config with `from` replaced by `to` (`to` appended if `from` is empty),
@@ -128,6 +171,15 @@ TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
   expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion",
                                              (dir / "short.pbtxt").string()}),
                         {"short.pbtxt", "network[1].weight", "expected 48 weights", "'47'"});
+
+  // a weight that is not a number
+  std::string nan_weight = testing::read_text(dir / "run/champion.pbtxt");
+  const auto weight = nan_weight.find("weight:", nan_weight.find("network {"));
+  nan_weight.replace(weight, nan_weight.find('\n', weight) - weight, "weight: nan");
+  write_text(dir / "nan.pbtxt", nan_weight);
+  expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion",
+                                             (dir / "nan.pbtxt").string()}),
+                        {"nan.pbtxt", "network[0].weight[0]", "must be a finite number", "'nan'"});
 
   expect_one_clear_line(
       run("evolver_node", {"evaluate", "--inprocess", "--champion",
