@@ -239,6 +239,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     require_range(file, at + "min_scale_rad", sh.min_scale_rad(), 1e-6, 1e3);
     require_range(file, at + "relay_weight", sh.relay_weight(), 0.0, 1e6);
     require_range(file, at + "ihu_credit_weight", sh.ihu_credit_weight(), 0.0, 1e6);
+    require_range(file, at + "overshoot_scale_rad", sh.overshoot_scale_rad(), 0.0, 1e3);
+    if (sh.overshoot_scale_rad() > 0 && sh.scale() != schema::FitnessShaping::START_DISTANCE) {
+      throw InputError(file, at + "overshoot_scale_rad",
+                       "needs scale: START_DISTANCE (past the pose means away from the start)",
+                       str(sh.overshoot_scale_rad()));
+    }
     if (sh.ihu_credit_weight() > 0 && optimizer_name(e) != "esp") {
       throw InputError(file, at + "ihu_credit_weight",
                        "needs ESP (" + optimizer_label(optimizer_name(e)) +
@@ -582,7 +588,10 @@ std::vector<EpisodeStart> generation_starts(const schema::Experiment& e,
 double FitnessShaping::joint_term(const EpisodeResult& r, const Joint& j) const {
   const double angle = r.measurement(j.measurement, NAN);
   if (std::isnan(angle)) return NAN;
-  return std::fmax(lowest_term, 1.0 - std::fabs(angle - j.pose_rad) / j.scale_rad);
+  const double off = angle - j.pose_rad;
+  const bool past = j.overshoot_scale_rad > 0 && off != 0 &&
+                    (j.start_side == 0 || (off > 0) != (j.start_side > 0));
+  return std::fmax(lowest_term, 1.0 - std::fabs(off) / (past ? j.overshoot_scale_rad : j.scale_rad));
 }
 
 double FitnessShaping::closeness(const EpisodeResult& r) const {
@@ -625,15 +634,18 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
       if (d.type != schema::Device::JOINT_ANGLE ||
           robot.spec.device(static_cast<int>(i)).joint() != j.joint())
         continue;
-      double scale = d.max - d.min;
+      FitnessShaping::Joint joint{"final_" + d.name + "_rad", j.position_rad(), d.max - d.min};
       if (from_start) {
-        scale = c.min_scale_rad();
+        joint.scale_rad = c.min_scale_rad();
         for (const auto& k : start.joint()) {
-          if (k.joint() == j.joint())
-            scale = std::fmax(scale, std::fabs(k.position_rad() - j.position_rad()));
+          if (k.joint() != j.joint()) continue;
+          const double from = k.position_rad() - j.position_rad();
+          joint.scale_rad = std::fmax(joint.scale_rad, std::fabs(from));
+          if (std::fabs(from) > c.min_scale_rad()) joint.start_side = from > 0 ? 1 : -1;
         }
+        joint.overshoot_scale_rad = c.overshoot_scale_rad();
       }
-      s.joints.push_back({"final_" + d.name + "_rad", j.position_rad(), scale});
+      s.joints.push_back(joint);
       joint_names.push_back(j.joint());
     }
   }

@@ -87,6 +87,10 @@ struct FitnessShaping {
     std::string measurement;  // final_<sensor>_rad
     double pose_rad = 0;
     double scale_rad = 1;
+    // past the pose, away from the start (start_side: +1 the start is above the pose, -1
+    // below, 0 either side counts as past), the term falls over overshoot_scale_rad instead
+    int start_side = 0;
+    double overshoot_scale_rad = 0;  // 0: as on the start's side
   };
   // What one IHU's neurons are credited with beside the trial's fitness (ihu_credit_weight):
   // its joint's term (an actuator of a pose joint), 1 - its relay error (a sensor), or nothing.
@@ -100,7 +104,8 @@ struct FitnessShaping {
   std::vector<Joint> joints;
   double ihu_credit_weight = 0;
   std::vector<IhuCredit> ihu_credit;  // per IHU (network), in device order
-  // max(lowest_term, 1 - |final angle - pose angle| / scale); NaN for a missing measurement
+  // max(lowest_term, 1 - |final angle - pose angle| / scale (overshoot_scale_rad past the pose));
+  // NaN for a missing measurement
   double joint_term(const EpisodeResult& r, const Joint& j) const;
   // the mean over the joints of joint_term (a missing measurement counts 0)
   double closeness(const EpisodeResult& r) const;

@@ -204,6 +204,37 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   EXPECT_DOUBLE_EQ(with_relay.fitness(relaying), 0.25 + 1.0 + 2 * 0.75);
   EXPECT_DOUBLE_EQ(with_relay.fitness(at_pose), 0.25 + 1.0);
 
+  // overshoot_scale_rad: past the pose, away from the start, a joint's term falls over it; a
+  // joint the start has at the pose is past it on either side
+  schema::Experiment overshooting = from_start;
+  overshooting.mutable_task()->mutable_shaping()->set_overshoot_scale_rad(0.3);
+  const FitnessShaping sharp = *fitness_shaping(overshooting, aibo);
+  for (const auto& j : sharp.joints) {
+    EpisodeResult moved = at_pose;
+    for (auto& m : moved.measurements) {
+      if (m.name == j.measurement) m.value += 0.15;  // lh_j1: lying is below the stand
+    }
+    EpisodeResult back = at_pose;
+    for (auto& m : back.measurements) {
+      if (m.name == j.measurement) m.value -= 0.15;
+    }
+    if (j.measurement == "final_lh_j1_angle_rad") {
+      EXPECT_EQ(j.start_side, -1);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(moved, j), 0.5);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(back, j), 1 - 0.15 / j.scale_rad);
+    }
+    if (j.measurement == "final_lf_j1_angle_rad") {  // lying is above the stand
+      EXPECT_EQ(j.start_side, 1);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(moved, j), 1 - 0.15 / j.scale_rad);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(back, j), 0.5);
+    }
+    if (j.measurement == "final_lf_j3_angle_rad") {
+      EXPECT_EQ(j.start_side, 0);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(moved, j), 0.5);
+      EXPECT_DOUBLE_EQ(sharp.joint_term(back, j), 0.5);
+    }
+  }
+
   // ihu_credit_weight: an actuator IHU of a pose joint is credited with its joint's term, a
   // sensor IHU with 1 - its own relay error (none measured: 0), the rest nothing
   schema::Experiment credited = relayed;
@@ -250,6 +281,11 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_weight(0);
             }).find("task.shaping.weight"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_scale(schema::FitnessShaping::JOINT_RANGE);
+              k.mutable_task()->mutable_shaping()->set_overshoot_scale_rad(0.3);
+            }).find("task.shaping.overshoot_scale_rad: needs scale: START_DISTANCE"),
             std::string::npos);
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(-1);
