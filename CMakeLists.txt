@@ -28,6 +28,14 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Protobuf REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED)
+# MuJoCo (libmujoco-dev 2.2.2), the second engine: Debian's mujoco::mujoco target names an
+# include directory the package does not ship (/usr/include/libqhull_r), which CMake refuses,
+# so the library and its header are found directly
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(ihu_mujoco_engine INTERFACE)
+target_link_libraries(ihu_mujoco_engine INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(ihu_mujoco_engine SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 include(CTest)
@@ -40,6 +48,7 @@ add_subdirectory(tasks)
 add_subdirectory(bridge)
 add_subdirectory(dds)
 add_subdirectory(physics_node)
+add_subdirectory(mujoco_bridge)
 add_subdirectory(servo_bridge)
 add_subdirectory(ihu_node)
 add_subdirectory(evolver_node)

@@ -112,30 +112,6 @@ physics::World stand_world(const RobotDescription& robot, const std::shared_ptr<
   return physics::World(model, placement, settings);
 }
 
-void step_toward(physics::World& world, const RobotDescription& robot, const schema::Pose& pose, int ticks) {
-  const auto& devices = robot.devices;
-  std::vector<double> goal(devices.size(), NAN);  // each actuator's angle in `pose`
-  for (std::size_t i = 0; i < devices.size(); ++i) {
-    for (const auto& j : pose.joint()) {
-      if (devices[i].kind == DeviceKind::kActuator && j.joint() == robot.spec.device(static_cast<int>(i)).joint()) {
-        goal[i] = j.position_rad();
-      }
-    }
-  }
-  std::vector<double> raw;
-  std::vector<int> commands(devices.size(), 0);
-  for (int t = 0; t < ticks; ++t) {
-    world.read_devices(raw);
-    for (std::size_t i = 0; i < devices.size(); ++i) {
-      const double half_step = 0.5 * devices[i].command_step;
-      // NaN (sensors, joints the pose leaves out) compares false both ways: hold
-      commands[i] = raw[i] < goal[i] - half_step ? 1 : (raw[i] > goal[i] + half_step ? -1 : 0);
-    }
-    world.command(commands);
-    world.step();
-  }
-}
-
 StandUpOutcome scripted_stand_up(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
                                  const physics::WorldSettings& settings) {
   physics::Placement placement;

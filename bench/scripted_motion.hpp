@@ -4,6 +4,7 @@
 // script steps every servo target 0.05 rad per 32 ms tick, the paper's actuation.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -22,7 +23,31 @@ physics::World stand_world(const RobotDescription& robot, const std::shared_ptr<
 // Steps every servo toward `pose` at one command step per tick (+1 / -1 / hold on each
 // actuator's target, whichever brings its target nearest the pose's angle), from the world's
 // current state, for `ticks` ticks.
-void step_toward(physics::World& world, const RobotDescription& robot, const schema::Pose& pose, int ticks);
+// Any world with physics::World's read_devices / command / step (the Bullet and the MuJoCo one).
+template <class World>
+void step_toward(World& world, const RobotDescription& robot, const schema::Pose& pose, int ticks) {
+  const auto& devices = robot.devices;
+  std::vector<double> goal(devices.size(), NAN);  // each actuator's angle in `pose`
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    for (const auto& j : pose.joint()) {
+      if (devices[i].kind == DeviceKind::kActuator && j.joint() == robot.spec.device(static_cast<int>(i)).joint()) {
+        goal[i] = j.position_rad();
+      }
+    }
+  }
+  std::vector<double> raw;
+  std::vector<int> commands(devices.size(), 0);
+  for (int t = 0; t < ticks; ++t) {
+    world.read_devices(raw);
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      const double half_step = 0.5 * devices[i].command_step;
+      // NaN (sensors, joints the pose leaves out) compares false both ways: hold
+      commands[i] = raw[i] < goal[i] - half_step ? 1 : (raw[i] > goal[i] + half_step ? -1 : 0);
+    }
+    world.command(commands);
+    world.step();
+  }
+}
 
 // The scripted stand-up: from the lying pose, 30 ticks holding it to settle, then every servo
 // stepping straight toward Sony's stand angles for 283 ticks (10 s in all).

@@ -15,7 +15,7 @@ ihu_warnings(ihu_evolver)
 # The in-process composition: the one place the evolver side meets Bullet.
 add_library(ihu_composer STATIC composer.cpp)
 add_library(ihu::composer ALIAS ihu_composer)
-target_link_libraries(ihu_composer PUBLIC ihu::evolver ihu::bridge ihu::physics_bridge)
+target_link_libraries(ihu_composer PUBLIC ihu::evolver ihu::bridge ihu::physics_bridge ihu::mujoco_bridge)
 ihu_warnings(ihu_composer)
 
 add_library(ihu_evolver_commands STATIC commands.cpp)

@@ -174,8 +174,10 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
   EvolutionOptions evo{run_dir, &out, resume_from};
   EvolutionSummary summary;
   if (options.inprocess) {
-    InProcessWorkers evaluator(robot, parse_wiring(experiment.wiring(), "wiring"), options.workers);
-    out << "evolve: in-process, " << evaluator.workers() << " worker thread(s)" << std::endl;
+    const Engine engine = parse_engine(experiment.engine(), options.config.string(), "engine");
+    InProcessWorkers evaluator(robot, parse_wiring(experiment.wiring(), "wiring"), options.workers, engine);
+    out << "evolve: in-process, " << evaluator.workers() << " worker thread(s), engine "
+        << engine_name(engine) << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
     dds::DdsFabric fabric({options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool")});
@@ -256,13 +258,19 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
   }
   const EvaluationRequest request = champion_request(champion, episode);
 
+  if (!options.engine.empty() && !options.inprocess) {
+    throw InputError("command line", "--engine",
+                     "needs --inprocess (a DDS society's engine is its physics_node's --engine)", options.engine);
+  }
   EpisodeResult result;
   std::string mode;
   if (options.inprocess) {
     const std::string wiring = options.wiring.empty() ? experiment.wiring() : options.wiring;
-    mode = "inprocess-" + wiring;
+    const Engine engine = options.engine.empty() ? parse_engine(experiment.engine(), options.champion.string(), "experiment.engine")
+                                                 : parse_engine(options.engine, "command line", "--engine");
+    mode = "inprocess-" + wiring + (engine == Engine::kBullet ? "" : std::string("-") + engine_name(engine));
     InProcessBus bus;
-    InProcessSociety society(bus, champion.robot, parse_wiring(wiring, "--wiring"), 0);
+    InProcessSociety society(bus, champion.robot, parse_wiring(wiring, "--wiring"), 0, engine);
     Farm farm(bus, FarmOptions{champion.robot.name});
     farm.wait_for_societies(1);
     result = farm.run({request}).front();

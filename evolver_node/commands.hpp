@@ -26,6 +26,7 @@ struct EvaluateOptions {
   std::filesystem::path champion;
   bool inprocess = false;
   std::string wiring;               // in-process wiring; empty: the champion's experiment's
+  std::string engine;               // in-process engine, bullet or mujoco; empty: the experiment's
   int domain = 0;
   std::string pool = "default";
   std::optional<uint64_t> seed;

@@ -6,9 +6,9 @@
 namespace ihu::evolver {
 
 InProcessSociety::InProcessSociety(InProcessBus& bus, const RobotDescription& robot, Wiring wiring,
-                                   uint32_t society)
-    : bridge_(robot) {
-  driver_ = std::make_unique<BridgeDriver>(society, wiring, "inprocess", bridge_);
+                                   uint32_t society, Engine engine)
+    : bridge_(make_simulation_bridge(robot, engine)) {
+  driver_ = std::make_unique<BridgeDriver>(society, wiring, "inprocess", *bridge_);
   bridge_endpoint_ = bus.open(driver_->endpoint_spec(),
                               [this](const Message& m) { driver_->on_message(m); });
   for (const DeviceInfo& d : robot.devices) {
@@ -35,14 +35,14 @@ struct InProcessWorkers::Worker {
   InProcessSociety society;
   Farm farm;
 
-  Worker(const RobotDescription& robot, Wiring wiring)
-      : society(bus, robot, wiring, 0), farm(bus, FarmOptions{robot.name}) {
+  Worker(const RobotDescription& robot, Wiring wiring, Engine engine)
+      : society(bus, robot, wiring, 0, engine), farm(bus, FarmOptions{robot.name}) {
     farm.wait_for_societies(1);
   }
 };
 
-InProcessWorkers::InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers) {
-  for (int w = 0; w < std::max(workers, 1); ++w) workers_.push_back(std::make_unique<Worker>(robot, wiring));
+InProcessWorkers::InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers, Engine engine) {
+  for (int w = 0; w < std::max(workers, 1); ++w) workers_.push_back(std::make_unique<Worker>(robot, wiring, engine));
 }
 
 InProcessWorkers::~InProcessWorkers() = default;

@@ -1,6 +1,7 @@
 #pragma once
 // The in-process composition: the same IHU, bridge and farm code as the DDS processes, on one
-// InProcessBus with no DDS at all. The only place where the evolver side meets Bullet.
+// InProcessBus with no DDS at all. The only place where the evolver side meets a physics
+// engine (Bullet, or MuJoCo: mujoco_bridge/engine.hpp).
 
 #include <memory>
 #include <thread>
@@ -9,7 +10,7 @@
 #include "bridge/bridge_driver.hpp"
 #include "evolver_node/evolution.hpp"
 #include "evolver_node/farm.hpp"
-#include "physics_node/physics_bridge.hpp"
+#include "mujoco_bridge/engine.hpp"
 #include "society/ihu_unit.hpp"
 #include "society/inprocess_bus.hpp"
 
@@ -17,8 +18,9 @@ namespace ihu::evolver {
 
 class InProcessSociety {
  public:
-  // Composes a bridge and one IhuUnit per device on `bus`, as society `society`.
-  InProcessSociety(InProcessBus& bus, const RobotDescription& robot, Wiring wiring, uint32_t society);
+  // Composes a bridge on `engine` and one IhuUnit per device on `bus`, as society `society`.
+  InProcessSociety(InProcessBus& bus, const RobotDescription& robot, Wiring wiring, uint32_t society,
+                   Engine engine = Engine::kBullet);
   ~InProcessSociety();
 
   const BridgeDriver& driver() const { return *driver_; }
@@ -26,7 +28,7 @@ class InProcessSociety {
   const std::vector<std::unique_ptr<IhuUnit>>& units() const { return units_; }
 
  private:
-  physics::PhysicsBridge bridge_;
+  std::unique_ptr<Bridge> bridge_;
   std::unique_ptr<BridgeDriver> driver_;
   std::unique_ptr<Endpoint> bridge_endpoint_;
   std::vector<std::unique_ptr<IhuUnit>> units_;
@@ -37,7 +39,7 @@ class InProcessSociety {
 // to worker i % N; results come back in request order, so the outcome is the same for any N.
 class InProcessWorkers : public Evaluator {
  public:
-  InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers);
+  InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers, Engine engine = Engine::kBullet);
   ~InProcessWorkers() override;
   std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& requests) override;
   int workers() const { return static_cast<int>(workers_.size()); }

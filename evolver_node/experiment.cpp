@@ -1,5 +1,7 @@
 #include "evolver_node/experiment.hpp"
 
+#include "society/engine.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -136,6 +138,7 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                 kMaxCollisionMargin_m);
   require_range(file, "task.episode_s", e.task().episode_s(), 1e-3, 86400.0);
   require_episode_ticks(e, file, "task.episode_s");
+  parse_engine(e.engine(), file, "engine");
   if (e.wiring() != "mesh" && e.wiring() != "relay") {
     throw InputError(file, "wiring", "must be mesh or relay", e.wiring());
   }

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   v->add_option("--champion", evaluate.champion, "champion file")->required();
   v->add_flag("--inprocess", evaluate.inprocess, "compose the society in this process (no DDS)");
   v->add_option("--wiring", evaluate.wiring, "in-process wiring: mesh or relay");
+  v->add_option("--engine", evaluate.engine, "in-process engine: bullet or mujoco (default: the experiment's)");
   v->add_option("--domain", evaluate.domain, "DDS domain id");
   v->add_option("--pool", evaluate.pool, "DDS: use a society of this pool");
   v->add_option("--seed", evaluate.seed, "episode seed")->check(ihu::kNonNegativeInteger);

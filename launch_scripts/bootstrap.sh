@@ -7,7 +7,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libfastrtps-dev libfastcdr-dev libfoonathan-memory-dev fastddsgen fastdds-tools
   libeigen3-dev libbullet-dev libprotobuf-dev protobuf-compiler
-  libgtest-dev libgmock-dev libcli11-dev liburdfdom-dev
+  libgtest-dev libgmock-dev libcli11-dev liburdfdom-dev libmujoco-dev
   iproute2 procps util-linux python3 xz-utils
 )
 

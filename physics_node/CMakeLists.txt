@@ -14,6 +14,6 @@ target_link_libraries(ihu_physics_bridge PUBLIC ihu::physics ihu::society)
 ihu_warnings(ihu_physics_bridge)
 
 add_executable(physics_node main.cpp)
-target_link_libraries(physics_node PRIVATE ihu::physics_bridge ihu::bridge_node CLI11::CLI11)
+target_link_libraries(physics_node PRIVATE ihu::mujoco_bridge ihu::bridge_node CLI11::CLI11)
 set_target_properties(physics_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 ihu_warnings(physics_node)

@@ -10,14 +10,14 @@
 #include "bridge/bridge_driver.hpp"
 #include "bridge/bridge_node.hpp"
 #include "dds/dds_fabric.hpp"
-#include "physics_node/physics_bridge.hpp"
+#include "mujoco_bridge/engine.hpp"
 #include "society/input_error.hpp"
 #include "society/shutdown_signal.hpp"
 #include "society/command_line.hpp"
 
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
-  CLI::App cli{"Physics bridge of one IHU society (Bullet), over Fast DDS"};
+  CLI::App cli{"Physics bridge of one IHU society (Bullet or MuJoCo), over Fast DDS"};
   std::string robot_name;
   uint32_t society = 0;
   std::string wiring = "relay";
@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   cli.add_option("--deadline-fraction", deadline_fraction,
                  "real time: IHU outputs count if heard within this fraction of the period (default 0.5)")
       ->check(CLI::Range(0.01, 1.0));
+  std::string engine_text = "bullet";
+  cli.add_option("--engine", engine_text, "physics engine: bullet (default) or mujoco");
   int rt_priority = 0;
   cli.add_option("--rt-priority", rt_priority,
                  "real time: run the tick loop under SCHED_FIFO at this priority (1-99; needs root)")
@@ -66,8 +68,10 @@ int main(int argc, char** argv) {
       for (const auto& d : robot.devices) std::cout << d.name << "\n";
       return 0;
     }
+    const ihu::Engine engine = ihu::parse_engine(engine_text, "command line", "--engine");
     const ihu::schema::Safety safety = robot.spec.safety();
-    ihu::physics::PhysicsBridge bridge(std::move(robot));
+    const std::unique_ptr<ihu::Bridge> simulation = ihu::make_simulation_bridge(robot, engine);
+    ihu::Bridge& bridge = *simulation;
     ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool")});
     ihu::BridgeDriver driver(society, w, host, bridge);
     driver.set_abandon_after(std::chrono::milliseconds(abandon_ms));
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
     endpoint->start();
     std::cout << "physics_node " << robot_name << ": society " << society << ", " << wiring
               << " wiring, " << bridge.devices().size() << " IHUs, domain " << domain
-              << (real_time ? ", real time" : "") << std::endl;
+              << (real_time ? ", real time" : "") << ", engine " << ihu::engine_name(engine) << std::endl;
     ihu::run_bridge_node(fabric, driver, shutdown, "physics_node", bridge.devices().size());
     return 0;
   } catch (const ihu::InputError& e) {

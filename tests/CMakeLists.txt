@@ -46,3 +46,4 @@ add_test(NAME HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hosts_test.sh)
 set_tests_properties(HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion PROPERTIES
                      TIMEOUT 400 ENVIRONMENT "IHU_BIN_DIR=${PROJECT_BINARY_DIR}/bin;IHU_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+ihu_add_test(mujoco_test SOURCES mujoco_test.cpp LIBS ihu::mujoco_bridge ihu::scripted_motion ihu::composer)
