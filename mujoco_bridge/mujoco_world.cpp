@@ -39,6 +39,12 @@ constexpr double kUnlimitedEffort = 1000;
 // 1-4 steps, let the Aibo's knees sag under load; the explicit Euler integrator needs them.)
 constexpr double kServoLoopSteps = 0.5;
 
+// room for contacts and constraint rows in every mjData (MuJoCo clears it each step, so no
+// more than needed: a larger arena was most of a step's time); a step that runs out of it is an
+// error (MuJoCo would drop contacts), never a silent one
+constexpr int kMaxContacts = 100;
+constexpr int kMaxConstraintRows = 500;
+
 // contact filtering: robot geoms collide with the world's only
 constexpr int kRobotType = 1, kRobotAffinity = 2, kWorldType = 2, kWorldAffinity = 1;
 constexpr int kWorldGroup = 0, kRobotGroup = 1;
@@ -114,7 +120,7 @@ std::string mjcf_text(const physics::RobotModel& model, double dt_s) {
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"0\" boundinertia=\"0\"/>\n"
     << "  <option timestep=\"" << n(dt_s) << "\" gravity=\"0 0 " << n(-kGravity_m_s2)
     << "\" integrator=\"implicit\"/>\n"
-    << "  <size njmax=\"2000\" nconmax=\"500\"/>\n"
+    << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n"
     << "  <worldbody>\n"
     << "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\"" << world_geom << "/>\n";
   for (int b = 0; b < world.box_size(); ++b) {
@@ -520,6 +526,13 @@ void MujocoWorld::step() {
     w.update_servos(s);
     mj_step(w.m, w.d);
     w.touched_obstacle = w.scan_contacts(false) || w.touched_obstacle;
+  }
+  for (const int full : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL, mjWARN_BADQACC}) {
+    if (w.d->warning[full].number > 0) {
+      throw std::runtime_error("MuJoCo: " + std::string(full == mjWARN_BADQACC ? "the simulation diverged"
+                                                                              : "out of room for contacts or constraints") +
+                               " at " + std::to_string(w.ticks) + " ticks");
+    }
   }
   ++w.ticks;
   w.scan_contacts(true);
