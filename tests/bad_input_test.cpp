@@ -185,6 +185,15 @@ TEST(BadInputTest, ChampionWhoseShapeDoesNotMatchTheRobot) {
       run("evolver_node", {"evaluate", "--inprocess", "--champion",
                            (dir / "run/champion.pbtxt").string(), "--start", "1,2"}),
       {"--start", "'1,2'"});
+  // an engine there is none of, and one for a DDS evaluation (whose society has its own)
+  expect_one_clear_line(run("evolver_node", {"evaluate", "--inprocess", "--champion",
+                                             (dir / "run/champion.pbtxt").string(), "--engine", "ode"}),
+                        {"command line", "--engine", "must be bullet or mujoco", "'ode'"});
+  expect_one_clear_line(run("evolver_node", {"evaluate", "--champion", (dir / "run/champion.pbtxt").string(),
+                                             "--engine", "mujoco"}),
+                        {"command line", "--engine", "needs --inprocess"});
+  expect_one_clear_line(run("physics_node", {"--robot", "two_wheeled", "--engine", "ode"}),
+                        {"command line", "--engine", "'ode'"});
   // an episode too long to keep in memory, or shorter than a tick
   for (const char* duration : {"1e300", "inf", "2e8", "0.001"}) {
     expect_one_clear_line(

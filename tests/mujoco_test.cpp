@@ -3,7 +3,10 @@
 // drives as far and its infrared sensors see the block it drives at; an episode repeats bit
 // for bit. (The scripted stand-up does not transfer: docs/bridges.md, "MuJoCo".)
 
+#include <chrono>
 #include <cmath>
+#include <regex>
+#include <thread>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -175,6 +178,47 @@ TEST(MujocoBridge, TheShippedChampionsTransfer) {
               avoid.measurement("distance_m"), avoid.measurement("obstacle_contact_ticks"));
   EXPECT_GT(avoid.measurement("distance_m"), 1.0);
   EXPECT_EQ(avoid.measurement("obstacle_contact_ticks"), 0);
+}
+
+// The same champion over real DDS processes (society.sh --engine mujoco: a physics_node on
+// MuJoCo and an ihu_node per device) gives the in-process MuJoCo episode bit for bit, as the
+// Bullet societies do.
+TEST(MujocoBridge, ADdsSocietyOnMujocoReplaysTheInProcessEpisodeBitForBit) {
+  testing::ScratchDir dir("ihu_mujoco_dds");
+  const std::string domain = std::to_string(testing::private_domain());
+  const std::string evolver = (testing::bin_dir() / "evolver_node").string();
+  const std::string champion = (testing::source_dir() / "robots/two_wheeled/champions/avoid_seed2.pbtxt").string();
+  std::string inprocess;
+  ASSERT_EQ(testing::run_command({evolver, "evaluate", "--inprocess", "--engine", "mujoco", "--champion", champion},
+                                 inprocess),
+            0)
+      << inprocess;
+  testing::Child society({(testing::source_dir() / "launch_scripts/society.sh").string(), "--robot", "two_wheeled",
+                          "--society", "0", "--domain", domain, "--pool", "mujoco", "--engine", "mujoco", "--run-dir",
+                          (dir / "run").string()},
+                         dir / "society.log");
+  bool up = false;
+  for (int i = 0; i < 300 && !up; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    up = testing::read_text(dir / "run/bridge_s0.log").find("all 4 IHUs up") != std::string::npos;
+  }
+  ASSERT_TRUE(up) << testing::read_text(dir / "society.log");
+  EXPECT_NE(testing::read_text(dir / "run/bridge_s0.log").find("engine mujoco"), std::string::npos);
+  std::string dds;
+  ASSERT_EQ(testing::run_command({evolver, "evaluate", "--champion", champion, "--domain", domain, "--pool", "mujoco"},
+                                 dds, std::chrono::milliseconds(60000)),
+            0)
+      << dds;
+  const auto field = [](const std::string& json, const std::string& key) {
+    std::smatch m;
+    return std::regex_search(json, m, std::regex("\"" + key + "\":(-?[0-9.eE+-]+)")) ? m[1].str() : std::string("?");
+  };
+  std::printf("avoid champion on MuJoCo: in-process fitness %s, over DDS %s\n", field(inprocess, "fitness").c_str(),
+              field(dds, "fitness").c_str());
+  EXPECT_EQ(field(dds, "fitness"), field(inprocess, "fitness"));
+  EXPECT_EQ(field(dds, "distance_m"), field(inprocess, "distance_m"));
+  EXPECT_NE(field(inprocess, "fitness"), "?") << inprocess;
+  society.stop();
 }
 
 }  // namespace
