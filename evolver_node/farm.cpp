@@ -1,5 +1,7 @@
 #include "evolver_node/farm.hpp"
 
+#include "society/shutdown_signal.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -277,9 +279,14 @@ std::vector<EpisodeResult> Farm::run(const std::vector<EvaluationRequest>& reque
       std::chrono::milliseconds(0));
   for (;;) {
     const bool finished = fabric_.spin_until(
-        [&] { return done_count_ == requests.size() || !failure_.empty(); },
+        [&] { return done_count_ == requests.size() || !failure_.empty() || StopOnSignal::requested(); },
         std::chrono::milliseconds(200));
-    if (finished) break;
+    if (finished && !StopOnSignal::requested()) break;
+    if (StopOnSignal::requested()) {
+      // a signal asked the program to stop: drop the batch (a resume repeats the generation)
+      fabric_.spin_until([&] { batch_ = nullptr; return true; }, std::chrono::milliseconds(0));
+      throw Stopped();
+    }
     // deadlines and heartbeats: a silent society loses its evaluation, which goes elsewhere
     fabric_.spin_until(
         [&] {

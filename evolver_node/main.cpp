@@ -12,8 +12,12 @@
 #include "evolver_node/experiment.hpp"
 #include "society/input_error.hpp"
 #include "society/command_line.hpp"
+#include "society/shutdown_signal.hpp"
 
 int main(int argc, char** argv) {
+  // before any thread: Ctrl-C / TERM stop the work where it can stop (between episodes),
+  // unwinding everything (DDS participants, files); a run resumes from its last checkpoint
+  const ihu::StopOnSignal stop;
   CLI::App cli{"Evolver of IHU societies (ESP)"};
   cli.require_subcommand(1);
   ihu::evolver::EvolveOptions evolve;
@@ -90,6 +94,10 @@ int main(int argc, char** argv) {
   } catch (const ihu::InputError& error) {
     std::cerr << error.what() << std::endl;
     return ihu::kExitBadInput;
+  } catch (const ihu::Stopped&) {
+    std::cerr << "evolver_node: stopped by signal " << ihu::StopOnSignal::signal_number()
+              << "; an evolve run resumes from its last checkpoint (--resume RUN_DIR)" << std::endl;
+    return ihu::stopped_exit_code(ihu::StopOnSignal::signal_number());
   } catch (const std::exception& error) {
     std::cerr << "evolver_node: " << error.what() << std::endl;
     return 1;

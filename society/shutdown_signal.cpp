@@ -31,4 +31,36 @@ bool ShutdownSignal::wait_for(std::chrono::milliseconds timeout) {
   return received_;
 }
 
+std::atomic<bool>& StopOnSignal::flag() {
+  static std::atomic<bool> f{false};
+  return f;
+}
+
+std::atomic<int>& StopOnSignal::number() {
+  static std::atomic<int> n{0};
+  return n;
+}
+
+StopOnSignal::StopOnSignal() {
+  const sigset_t set = shutdown_set();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);  // every thread started after this inherits it
+  watcher_ = std::thread([this] {
+    const sigset_t wanted = shutdown_set();
+    while (!done_.load()) {
+      timespec ts{0, 200 * 1000 * 1000};
+      const int got = sigtimedwait(&wanted, nullptr, &ts);
+      if (got > 0) {
+        number().store(got);
+        flag().store(true);
+        return;
+      }
+    }
+  });
+}
+
+StopOnSignal::~StopOnSignal() {
+  done_.store(true);
+  if (watcher_.joinable()) watcher_.join();
+}
+
 }  // namespace ihu

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -108,6 +109,70 @@ void run_with_kills(const fs::path& config, const fs::path& run, const fs::path&
   }
   ASSERT_TRUE(done);
   EXPECT_GE(kills, 3);
+}
+
+// TERM (and Ctrl-C) stop the evolver in an orderly way: it exits 128 + 15 within seconds with
+// one line saying so, keeps its last checkpoint, and the resumed run ends as one left alone.
+// Over DDS the stopped evolver and its society, stopped after it, leave no Fast DDS
+// shared-memory file behind.
+TEST_F(CheckpointTest, TermStopsTheEvolverInOrderAndTheResumedRunIsTheSame) {
+  const fs::path run = *dir_ / "termed";
+  const fs::path log = *dir_ / "termed.log";
+  {
+    testing::Child child(fresh_run(config_, run), log);
+    for (int i = 0; i < 3000 && child.running() && !fs::exists(run / "checkpoint.pb"); ++i)
+      std::this_thread::sleep_for(5ms);
+    ASSERT_TRUE(child.running()) << "finished before it could be stopped: " << testing::read_text(log);
+    const auto sent = std::chrono::steady_clock::now();
+    ::kill(child.pid(), SIGTERM);
+    EXPECT_EQ(child.wait(10s), 128 + SIGTERM) << testing::read_text(log);
+    EXPECT_LT(std::chrono::steady_clock::now() - sent, 5s);
+  }
+  EXPECT_NE(testing::read_text(log).find("evolver_node: stopped by signal 15; an evolve run resumes from its last checkpoint"),
+            std::string::npos)
+      << testing::read_text(log);
+  std::string out;
+  ASSERT_EQ(testing::run_command(resume_run(run), out), 0) << out;
+  expect_same_as_reference(run);
+}
+
+TEST_F(CheckpointTest, TermOfADdsEvolverLeavesNoSharedMemoryFilesBehind) {
+  const auto shm_files = [] {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator("/dev/shm")) names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::string domain = std::to_string(testing::private_domain());
+  // the files a participant makes stay while another participant that talked to it runs (its
+  // port segments are shared), so what is counted is what is left once everything stopped
+  const std::set<std::string> before = shm_files();
+  testing::Child society({(testing::source_dir() / "launch_scripts/society.sh").string(), "--robot", "two_wheeled",
+                          "--society", "0", "--domain", domain, "--pool", "termtest", "--run-dir",
+                          (*dir_ / "term_society").string()},
+                         *dir_ / "term_society.log");
+  bool up = false;
+  for (int i = 0; i < 300 && !up; ++i) {
+    std::this_thread::sleep_for(100ms);
+    up = testing::read_text(*dir_ / "term_society/bridge_s0.log").find("all 4 IHUs up") != std::string::npos;
+  }
+  ASSERT_TRUE(up) << testing::read_text(*dir_ / "term_society.log");
+  const fs::path log = *dir_ / "term_dds.log";
+  {
+    testing::Child evolver_process({evolver(), "evolve", "--config", config_.string(), "--run-dir",
+                                    (*dir_ / "term_dds").string(), "--domain", domain, "--pool", "termtest"},
+                                   log);
+    for (int i = 0; i < 3000 && evolver_process.running() && testing::read_text(log).find("gen ") == std::string::npos; ++i)
+      std::this_thread::sleep_for(10ms);
+    ASSERT_TRUE(evolver_process.running()) << testing::read_text(log);
+    ::kill(evolver_process.pid(), SIGTERM);
+    EXPECT_EQ(evolver_process.wait(10s), 128 + SIGTERM) << testing::read_text(log);
+  }
+  EXPECT_EQ(society.stop(), 0);
+  std::vector<std::string> left;
+  for (const std::string& f : shm_files()) {
+    if (!before.count(f)) left.push_back(f);
+  }
+  EXPECT_TRUE(left.empty()) << left.size() << " new file(s) in /dev/shm, e.g. " << (left.empty() ? "" : left[0]);
 }
 
 TEST_F(CheckpointTest, KilledAtRandomMomentsAndResumedGivesTheSameRun) {
