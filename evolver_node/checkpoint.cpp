@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "evolver_node/optimizer/cmaes.hpp"
+#include "evolver_node/optimizer/cmaes_per_network.hpp"
 #include "evolver_node/optimizer/cosyne.hpp"
 #include "evolver_node/optimizer/esp_optimizer.hpp"
 #include "society/input_error.hpp"
@@ -166,7 +167,55 @@ void set_rng_words(schema::Checkpoint& c, const std::array<uint64_t, 4>& words) 
   for (uint64_t w : words) c.add_rng_state(w);
 }
 
+
+void store_cmaes(const optimizer::CmaesState& s, schema::CmaesCheckpoint& out) {
+  out.Clear();
+  out.set_lambda(s.lambda);
+  out.set_restarts(s.restarts);
+  out.set_since_restart(s.since_restart);
+  out.set_eigen_generation(s.eigen_generation);
+  out.mutable_mean()->Assign(s.mean.begin(), s.mean.end());
+  out.mutable_p_sigma()->Assign(s.p_sigma.begin(), s.p_sigma.end());
+  out.mutable_p_c()->Assign(s.p_c.begin(), s.p_c.end());
+  out.set_sigma(s.sigma);
+  out.mutable_covariance()->Assign(s.covariance.begin(), s.covariance.end());
+  out.mutable_basis()->Assign(s.basis.begin(), s.basis.end());
+  out.mutable_scales()->Assign(s.scales.begin(), s.scales.end());
+  out.mutable_recent_best()->Assign(s.recent_best.begin(), s.recent_best.end());
+  out.set_has_best(s.has_best);
+  out.set_best_fitness(s.best_fitness);
+  out.mutable_best_society()->Assign(s.best.begin(), s.best.end());
+  out.set_last_improvement(s.last_improvement);
+  out.set_restart_best(s.restart_best);
+  out.set_restart_best_age(s.restart_best_age);
+}
+
+// everything but the generation and the random state, which the caller sets
+optimizer::CmaesState load_cmaes(const schema::CmaesCheckpoint& in) {
+  optimizer::CmaesState s;
+  s.lambda = in.lambda();
+  s.restarts = in.restarts();
+  s.since_restart = in.since_restart();
+  s.eigen_generation = in.eigen_generation();
+  s.mean.assign(in.mean().begin(), in.mean().end());
+  s.p_sigma.assign(in.p_sigma().begin(), in.p_sigma().end());
+  s.p_c.assign(in.p_c().begin(), in.p_c().end());
+  s.sigma = in.sigma();
+  s.covariance.assign(in.covariance().begin(), in.covariance().end());
+  s.basis.assign(in.basis().begin(), in.basis().end());
+  s.scales.assign(in.scales().begin(), in.scales().end());
+  s.recent_best.assign(in.recent_best().begin(), in.recent_best().end());
+  s.has_best = in.has_best();
+  s.best_fitness = in.best_fitness();
+  s.best.assign(in.best_society().begin(), in.best_society().end());
+  s.last_improvement = in.last_improvement();
+  s.restart_best = in.restart_best();
+  s.restart_best_age = in.restart_best_age();
+  return s;
+}
+
 }  // namespace
+
 
 void store_optimizer_state(const optimizer::Optimizer& o, schema::Checkpoint& c) {
   if (const auto* e = dynamic_cast<const optimizer::EspOptimizer*>(&o)) {
@@ -186,33 +235,30 @@ void store_optimizer_state(const optimizer::Optimizer& o, schema::Checkpoint& c)
     const optimizer::CmaesState s = cma->state();
     c.set_generation(s.generation);
     set_rng_words(c, s.rng_before_draw);
-    schema::CmaesCheckpoint& out = *c.mutable_cmaes();
+    store_cmaes(s, *c.mutable_cmaes());
+  } else if (const auto* per = dynamic_cast<const optimizer::CmaesPerNetwork*>(&o)) {
+    const optimizer::CmaesPerNetworkState s = per->state();
+    c.set_generation(s.generation);
+    c.clear_rng_state();
+    schema::CmaesPerNetworkCheckpoint& out = *c.mutable_cmaes_per_network();
     out.Clear();
-    out.set_lambda(s.lambda);
-    out.set_restarts(s.restarts);
-    out.set_since_restart(s.since_restart);
-    out.set_eigen_generation(s.eigen_generation);
-    out.mutable_mean()->Assign(s.mean.begin(), s.mean.end());
-    out.mutable_p_sigma()->Assign(s.p_sigma.begin(), s.p_sigma.end());
-    out.mutable_p_c()->Assign(s.p_c.begin(), s.p_c.end());
-    out.set_sigma(s.sigma);
-    out.mutable_covariance()->Assign(s.covariance.begin(), s.covariance.end());
-    out.mutable_basis()->Assign(s.basis.begin(), s.basis.end());
-    out.mutable_scales()->Assign(s.scales.begin(), s.scales.end());
-    out.mutable_recent_best()->Assign(s.recent_best.begin(), s.recent_best.end());
+    for (const optimizer::CmaesState& part : s.parts) {
+      store_cmaes(part, *out.add_part());
+      for (uint64_t w : part.rng_before_draw) out.add_part_rng_state(w);
+    }
     out.set_has_best(s.has_best);
     out.set_best_fitness(s.best_fitness);
-    out.mutable_best_society()->Assign(s.best.begin(), s.best.end());
-    out.set_last_improvement(s.last_improvement);
-    out.set_restart_best(s.restart_best);
-    out.set_restart_best_age(s.restart_best_age);
+    for (const auto& network : s.best_networks) set_genes(*out.add_best_network(), network);
   } else {
     throw std::logic_error("checkpoint: optimiser " + o.name() + " has no checkpoint form");
   }
 }
 
 void restore_optimizer_state(optimizer::Optimizer& o, const schema::Checkpoint& c) {
-  const char* held = c.has_cosyne() ? "cosyne" : c.has_cmaes() ? "cmaes" : "esp";
+  const char* held = c.has_cosyne()              ? "cosyne"
+                     : c.has_cmaes()             ? "cmaes"
+                     : c.has_cmaes_per_network() ? "cmaes_per_network"
+                                                 : "esp";
   if (o.name() != held) {
     throw std::invalid_argument(std::string("checkpoint holds the state of ") + held + ", the experiment runs " +
                                 o.name());
@@ -230,29 +276,28 @@ void restore_optimizer_state(optimizer::Optimizer& o, const schema::Checkpoint& 
     s.last_improvement = c.cosyne().last_improvement();
     cos->restore(s);
   } else if (auto* cma = dynamic_cast<optimizer::Cmaes*>(&o)) {
-    const schema::CmaesCheckpoint& in = c.cmaes();
-    optimizer::CmaesState s;
+    optimizer::CmaesState s = load_cmaes(c.cmaes());
     s.generation = c.generation();
     s.rng_before_draw = rng_words(c);
-    s.lambda = in.lambda();
-    s.restarts = in.restarts();
-    s.since_restart = in.since_restart();
-    s.eigen_generation = in.eigen_generation();
-    s.mean.assign(in.mean().begin(), in.mean().end());
-    s.p_sigma.assign(in.p_sigma().begin(), in.p_sigma().end());
-    s.p_c.assign(in.p_c().begin(), in.p_c().end());
-    s.sigma = in.sigma();
-    s.covariance.assign(in.covariance().begin(), in.covariance().end());
-    s.basis.assign(in.basis().begin(), in.basis().end());
-    s.scales.assign(in.scales().begin(), in.scales().end());
-    s.recent_best.assign(in.recent_best().begin(), in.recent_best().end());
+    cma->restore(s);
+  } else if (auto* per = dynamic_cast<optimizer::CmaesPerNetwork*>(&o)) {
+    const schema::CmaesPerNetworkCheckpoint& in = c.cmaes_per_network();
+    if (in.part_rng_state_size() != 4 * in.part_size()) {
+      throw std::invalid_argument("checkpoint holds " + std::to_string(in.part_rng_state_size()) + " RNG words for " +
+                                  std::to_string(in.part_size()) + " CMA-ES instances, expected 4 each");
+    }
+    optimizer::CmaesPerNetworkState s;
+    s.generation = c.generation();
+    for (int p = 0; p < in.part_size(); ++p) {
+      optimizer::CmaesState part = load_cmaes(in.part(p));
+      part.generation = c.generation();
+      for (int w = 0; w < 4; ++w) part.rng_before_draw[static_cast<std::size_t>(w)] = in.part_rng_state(4 * p + w);
+      s.parts.push_back(std::move(part));
+    }
     s.has_best = in.has_best();
     s.best_fitness = in.best_fitness();
-    s.best.assign(in.best_society().begin(), in.best_society().end());
-    s.last_improvement = in.last_improvement();
-    s.restart_best = in.restart_best();
-    s.restart_best_age = in.restart_best_age();
-    cma->restore(s);
+    for (const auto& network : in.best_network()) s.best_networks.push_back(genes(network));
+    per->restore(s);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "evolver_node/esp/rng.hpp"
 #include "evolver_node/optimizer/cmaes.hpp"
+#include "evolver_node/optimizer/cmaes_per_network.hpp"
 #include "evolver_node/optimizer/cosyne.hpp"
 #include "evolver_node/optimizer/esp_optimizer.hpp"
 #include "society/input_error.hpp"
@@ -103,8 +104,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     require_range(file, block + "max_restarts", c.max_restarts(), 0, 100);
     if (c.has_restart_stagnation())
       require_range(file, block + "restart_stagnation", c.restart_stagnation(), 0, 1000000);
+    if (c.per_network() && c.restarts()) {
+      throw InputError(file, block + "restarts", "not with per_network (every instance keeps one population)",
+                       "true");
+    }
     NetworkShape s = network_shape(e, robot);
-    const long long n = static_cast<long long>(s.inputs) * s.weight_count();
+    const long long n = static_cast<long long>(c.per_network() ? 1 : s.inputs) * s.weight_count();
     if (c.covariance() == schema::CmaesConfig::FULL &&
         n > optimizer::CmaesParams::kFullCovarianceMax) {
       throw InputError(file, block + "covariance",
@@ -248,9 +253,10 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        "needs scale: START_DISTANCE (past the pose means away from the start)",
                        str(sh.overshoot_scale_rad()));
     }
-    if (sh.ihu_credit_weight() > 0 && optimizer_name(e) != "esp") {
+    const bool per_network = optimizer_name(e) == "cmaes" && e.optimizer().cmaes().per_network();
+    if (sh.ihu_credit_weight() > 0 && optimizer_name(e) != "esp" && !per_network) {
       throw InputError(file, at + "ihu_credit_weight",
-                       "needs ESP (" + optimizer_label(optimizer_name(e)) +
+                       "needs ESP or cmaes.per_network (" + optimizer_label(optimizer_name(e)) +
                            " credits whole trials, not an IHU's part of one)",
                        str(sh.ihu_credit_weight()));
     }
@@ -359,6 +365,7 @@ std::unique_ptr<optimizer::Optimizer> make_optimizer(const schema::Experiment& e
     p.stagnation = !c.has_restart_stagnation()   ? 0
                    : c.restart_stagnation() == 0 ? -1
                                                  : c.restart_stagnation();
+    if (c.per_network()) return std::make_unique<optimizer::CmaesPerNetwork>(p, genome, e.seed());
     return std::make_unique<optimizer::Cmaes>(p, genome, e.seed());
   }
   return std::make_unique<optimizer::EspOptimizer>(esp_params(e), shape.inputs, layout, e.seed());

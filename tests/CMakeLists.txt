@@ -8,6 +8,7 @@ ihu_add_test(network_test SOURCES network_test.cpp LIBS ihu::society)
 ihu_add_test(quantisation_test SOURCES quantisation_test.cpp LIBS ihu::society)
 ihu_add_test(esp_test SOURCES esp_test.cpp LIBS ihu::esp)
 ihu_add_test(cmaes_test SOURCES cmaes_test.cpp LIBS ihu::optimizer TIMEOUT 300)
+ihu_add_test(cmaes_per_network_test SOURCES cmaes_per_network_test.cpp LIBS ihu::optimizer)
 ihu_add_test(cosyne_test SOURCES cosyne_test.cpp LIBS ihu::optimizer)
 ihu_add_test(robot_description_test SOURCES robot_description_test.cpp LIBS ihu::society)
 

@@ -198,7 +198,7 @@ TEST_P(OptimizerCheckpointTest, KilledAtRandomMomentsAndResumedGivesTheSameRun) 
 }
 
 INSTANTIATE_TEST_SUITE_P(CoSyNEAndCMAES, OptimizerCheckpointTest,
-                         ::testing::Values("cosyne", "cmaes"),
+                         ::testing::Values("cosyne", "cmaes", "cmaes_per_network"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 TEST_F(CheckpointTest, ResumingAFinishedRunForMoreGenerationsExtendsIt) {

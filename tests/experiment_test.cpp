@@ -295,7 +295,19 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
               k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(1);
               k.clear_esp();
               k.mutable_optimizer()->mutable_cmaes();
-            }).find("task.shaping.ihu_credit_weight: needs ESP (CMA-ES credits whole trials"),
+            }).find("task.shaping.ihu_credit_weight: needs ESP or cmaes.per_network (CMA-ES credits whole trials"),
+            std::string::npos);
+  EXPECT_EQ(refusal([](schema::Experiment& k) {  // one CMA-ES per IHU credits each
+              k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(1);
+              k.clear_esp();
+              k.mutable_optimizer()->mutable_cmaes()->set_per_network(true);
+            }),
+            "");
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.clear_esp();
+              k.mutable_optimizer()->mutable_cmaes()->set_per_network(true);
+              k.mutable_optimizer()->mutable_cmaes()->set_restarts(true);
+            }).find("optimizer.cmaes.restarts: not with per_network"),
             std::string::npos);
   EXPECT_NE(refusal([](schema::Experiment& k) {
               auto* sc = k.mutable_task()->mutable_start_schedule();

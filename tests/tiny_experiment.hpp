@@ -24,11 +24,12 @@ inline std::filesystem::path write_tiny_experiment(const std::filesystem::path& 
     e.clear_esp();
     e.mutable_optimizer()->mutable_cosyne()->set_hidden_units(hidden);
     e.mutable_optimizer()->mutable_cosyne()->set_population_size(trials);
-  } else if (optimizer == "cmaes") {
+  } else if (optimizer == "cmaes" || optimizer == "cmaes_per_network") {
     const int hidden = e.esp().hidden_units();
     e.clear_esp();
     e.mutable_optimizer()->mutable_cmaes()->set_hidden_units(hidden);
     e.mutable_optimizer()->mutable_cmaes()->set_population(trials);
+    e.mutable_optimizer()->mutable_cmaes()->set_per_network(optimizer == "cmaes_per_network");
   } else {
     e.mutable_esp()->set_subpopulation_size(subpopulation_size);
     e.mutable_esp()->set_trials_per_neuron(trials_per_neuron);

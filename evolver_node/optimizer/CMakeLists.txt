@@ -2,6 +2,7 @@
 # ask/tell, explicit seeds, no DDS, no Bullet, no robot words.
 add_library(ihu_optimizer STATIC
   cmaes.cpp
+  cmaes_per_network.cpp
   cosyne.cpp
   esp_optimizer.cpp
   optimizer.cpp
