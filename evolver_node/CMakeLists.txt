@@ -6,6 +6,7 @@ add_library(ihu_evolver STATIC
   experiment.cpp
   farm.cpp
   gait.cpp
+  progress.cpp
   svg_plot.cpp
 )
 add_library(ihu::evolver ALIAS ihu_evolver)

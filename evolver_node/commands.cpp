@@ -1,5 +1,7 @@
 #include "evolver_node/commands.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -172,6 +174,7 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
   // its experiment.pbtxt) once the checkpoint, if any, has been restored
 
   EvolutionOptions evo{run_dir, &out, resume_from};
+  evo.terminal = &out == &std::cout && ::isatty(STDOUT_FILENO) == 1;
   EvolutionSummary summary;
   if (options.inprocess) {
     const Engine engine = parse_engine(experiment.engine(), options.config.string(), "engine");

@@ -47,6 +47,12 @@ InProcessWorkers::InProcessWorkers(const RobotDescription& robot, Wiring wiring,
 
 InProcessWorkers::~InProcessWorkers() = default;
 
+void InProcessWorkers::set_progress(std::function<void(std::size_t, std::size_t)> progress) {
+  for (std::size_t w = 0; w < workers_.size(); ++w) {
+    workers_[w]->farm.set_progress([progress, w](std::size_t done) { progress(w, done); });
+  }
+}
+
 std::vector<EpisodeResult> InProcessWorkers::evaluate(const std::vector<EvaluationRequest>& requests) {
   const std::size_t n = workers_.size();
   if (n == 1) return workers_[0]->farm.run(requests);

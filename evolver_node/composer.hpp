@@ -42,6 +42,7 @@ class InProcessWorkers : public Evaluator {
   InProcessWorkers(const RobotDescription& robot, Wiring wiring, int workers, Engine engine = Engine::kBullet);
   ~InProcessWorkers() override;
   std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& requests) override;
+  void set_progress(std::function<void(std::size_t, std::size_t)> progress) override;
   int workers() const { return static_cast<int>(workers_.size()); }
 
  private:

@@ -1,5 +1,7 @@
 #include "evolver_node/evolution.hpp"
 
+#include "evolver_node/progress.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -430,6 +432,11 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
            opt.best_fitness() >= experiment.target_fitness();
   };
   const auto t0 = Clock::now();
+  // within a generation: a live line on a terminal, a plain line every 30 s elsewhere, and
+  // RUN_DIR/progress.jsonl (issue 18)
+  GenerationProgress progress(out, options.terminal, options.run_dir / "progress.jsonl",
+                              GenerationProgress::default_period_s());
+  evaluator.set_progress([&progress](std::size_t source, std::size_t done) { progress.report(source, done); });
   summary.generations = first_generation;
   for (int g = first_generation; g < experiment.generations(); ++g) {
     if (reached_target()) break;
@@ -452,6 +459,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
         requests.push_back(r);
       }
     }
+    progress.begin(g + 1, requests.size());
     const std::vector<EpisodeResult> results = evaluator.evaluate(requests);
     // what the optimiser ranks, and (shaped) the task's own fitness, per trial
     std::vector<double> fitness(trials, 0.0), task(trials, 0.0);
@@ -638,6 +646,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     } else if (stats.burst) {
       note << "  (burst)";
     }
+    progress.end(stats.best, stats.mean, stats.best_ever, wall_g);
     out << "gen " << std::setw(4) << g + 1 << "/" << experiment.generations()
         << std::setprecision(4) << "  best " << stats.best << "  mean " << stats.mean
         << "  best-ever " << stats.best_ever << std::fixed << std::setprecision(1) << "  evals/s "

@@ -12,6 +12,7 @@
 //                    end byte-identical to an uninterrupted run's
 
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <vector>
 
@@ -27,6 +28,9 @@ class Evaluator {
   virtual ~Evaluator() = default;
   // Result i answers request i.
   virtual std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& requests) = 0;
+  // Called during evaluate() with the episodes done so far by one source (a worker's index:
+  // sources count separately), from the source's thread. Optional.
+  virtual void set_progress(std::function<void(std::size_t source, std::size_t done)>) {}
 };
 
 class FarmEvaluator : public Evaluator {
@@ -34,6 +38,9 @@ class FarmEvaluator : public Evaluator {
   explicit FarmEvaluator(Farm& farm) : farm_(farm) {}
   std::vector<EpisodeResult> evaluate(const std::vector<EvaluationRequest>& r) override {
     return farm_.run(r);
+  }
+  void set_progress(std::function<void(std::size_t, std::size_t)> progress) override {
+    farm_.set_progress([progress](std::size_t done) { progress(0, done); });
   }
 
  private:
@@ -45,6 +52,9 @@ struct EvolutionOptions {
   std::ostream* progress = nullptr;  // one line per generation
   // Continue from this checkpoint (its experiment must be the one passed to evolve()).
   std::filesystem::path resume_from;
+  // the output is a terminal: a live progress line within each generation (else a plain line
+  // every 30 s, evolver_node/progress.hpp)
+  bool terminal = false;
 };
 
 struct EvolutionSummary {

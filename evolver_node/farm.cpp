@@ -279,8 +279,19 @@ std::vector<EpisodeResult> Farm::run(const std::vector<EvaluationRequest>& reque
       std::chrono::milliseconds(0));
   for (;;) {
     const bool finished = fabric_.spin_until(
-        [&] { return done_count_ == requests.size() || !failure_.empty() || StopOnSignal::requested(); },
+        [&] {
+          // the in-process bus asks between deliveries: the clock is read every 64th time
+          if (progress_ && (++progress_polls_ & 63u) == 0) {
+            const auto now = std::chrono::steady_clock::now();
+            if (now - progress_at_ > std::chrono::milliseconds(200)) {
+              progress_at_ = now;
+              progress_(done_count_);
+            }
+          }
+          return done_count_ == requests.size() || !failure_.empty() || StopOnSignal::requested();
+        },
         std::chrono::milliseconds(200));
+    if (progress_) progress_(done_count_);
     if (finished && !StopOnSignal::requested()) break;
     if (StopOnSignal::requested()) {
       // a signal asked the program to stop: drop the batch (a resume repeats the generation)

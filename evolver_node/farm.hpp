@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -73,6 +74,9 @@ class Farm {
   // is left or an episode failed on the bridge.
   std::vector<EpisodeResult> run(const std::vector<EvaluationRequest>& requests);
 
+  // Called (from run's thread) with the episodes of the batch done so far, about every 0.2 s.
+  void set_progress(std::function<void(std::size_t done)> progress) { progress_ = std::move(progress); }
+
   const FarmCounters& counters() const { return counters_; }
   // per answered evaluation, from its dispatch to its first tick (wall time, one host)
   const std::vector<double>& first_tick_latencies() const { return first_tick_latency_s_; }
@@ -107,6 +111,9 @@ class Farm {
   uint64_t next_evaluation_;
   FarmCounters counters_;
   std::vector<double> first_tick_latency_s_;
+  std::function<void(std::size_t)> progress_;
+  std::chrono::steady_clock::time_point progress_at_{};
+  unsigned progress_polls_ = 0;
 };
 
 }  // namespace ihu::evolver
