@@ -20,6 +20,16 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IhuHelpers)
 
+# --version of every binary: the project's version and the commit it was configured from
+execute_process(COMMAND git -C ${CMAKE_CURRENT_SOURCE_DIR} rev-parse --short HEAD
+                OUTPUT_VARIABLE IHU_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT IHU_GIT_COMMIT)
+  set(IHU_GIT_COMMIT "no git")
+endif()
+file(WRITE ${PROJECT_BINARY_DIR}/generated/ihu_version.h
+     "#pragma once\n#define IHU_VERSION \"${PROJECT_VERSION} (${IHU_GIT_COMMIT})\"\n")
+include_directories(${PROJECT_BINARY_DIR}/generated)
+
 find_package(PkgConfig REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

@@ -26,6 +26,7 @@
 
 int main(int argc, char** argv) {
   CLI::App cli{"Survival of a champion under burst noise"};
+  ihu::add_version_flag(cli);
   std::string file, scales_text = "0.3,0.1,0.03,0.01";
   int teams = 20;
   uint64_t seed = 1;

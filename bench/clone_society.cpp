@@ -272,6 +272,7 @@ Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<co
 
 int main(int argc, char** argv) {
   CLI::App cli{"Behaviour cloning of the IHU society to the scripted stand-up (docs/stand_up.md)"};
+  ihu::add_version_flag(cli);
   std::filesystem::path experiment_file = "experiments/aibo_stand_up.pbtxt", out_file;
   int dagger = 10, epochs = 3000;
   uint64_t seed = 1;

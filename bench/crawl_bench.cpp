@@ -180,6 +180,7 @@ bool parse_pair(const std::string& text, double& a, double& b) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"Scripted crawl of the Aibo ERS-7 under the walk's gait rules"};
+  ihu::add_version_flag(cli);
   Crawl c;
   std::string front = "-0.3,0.1", rear = "-0.5,0.05";
   double seconds = 20;

@@ -181,6 +181,7 @@ int champion_run(const std::filesystem::path& file, int episodes, int rounds) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"Bullet world speed, bare and inside the society"};
+  ihu::add_version_flag(cli);
   std::string robot_name = "two_wheeled";
   int ticks = 2000;
   double period = 0.05;

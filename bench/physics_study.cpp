@@ -507,6 +507,7 @@ int build_cost(const std::vector<Variant>& variants) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"Convergence study of the Aibo's physics settings (docs/performance.md)"};
+  ihu::add_version_flag(cli);
   std::string names;
   bool list = false, run_throughput = false, run_build_cost = false, run_crawl_scan = false, run_landscape = false;
   int episodes = 40, rounds = 3;

@@ -223,6 +223,7 @@ std::string champion_json(const TaskSpec& task, const NetOptions& net_options, c
 
 int main(int argc, char** argv) {
   CLI::App cli{"Pole balancing with ESP, CoSyNE or CMA-ES: evaluations to solve over N seeded runs"};
+  ihu::add_version_flag(cli);
   std::string task_name = "dpv", optimizer = "esp";
   int runs = 50;
   uint64_t seed = 1;

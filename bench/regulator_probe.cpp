@@ -240,6 +240,7 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag)
 int main(int argc, char** argv) {
   CLI::App cli{
       "What the stand-up asks of the IHU networks: a regulator to Sony's stand (docs/stand_up.md)"};
+  ihu::add_version_flag(cli);
   std::filesystem::path experiment_file = "experiments/aibo_stand_up.pbtxt", out_file;
   std::string bands = "0.025,0.05,0.1,0.2,0.3,0.4,0.6,0.8", noises = "0.1,0.2,0.3,0.5,1";
   std::string subsets = "none,j1,j2,j3,j1+j2,j1+j3,j2+j3,front,hind";

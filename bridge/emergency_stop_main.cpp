@@ -20,6 +20,7 @@
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
   CLI::App cli{"Emergency stop of the IHU bridges of a pool, over Fast DDS"};
+  ihu::add_version_flag(cli);
   bool release = false;
   int64_t society = -1;
   std::string reason, source;

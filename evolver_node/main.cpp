@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   // unwinding everything (DDS participants, files); a run resumes from its last checkpoint
   const ihu::StopOnSignal stop;
   CLI::App cli{"Evolver of IHU societies (ESP)"};
+  ihu::add_version_flag(cli);
   cli.require_subcommand(1);
   ihu::evolver::EvolveOptions evolve;
   evolve.domain = ihu::dds::default_domain();

@@ -15,6 +15,7 @@
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
   CLI::App cli{"One IHU of a society: a network for one device, over Fast DDS"};
+  ihu::add_version_flag(cli);
   ihu::IhuOptions options;
   std::string wiring = "relay";
   int domain = ihu::dds::default_domain();

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project needs, and nothing when all is there.
+# bootstrap.sh: installs every Debian package the project needs, and nothing when all is there.
 # Idempotent and quiet: prints only what it installs. Needs root (or sudo) to install.
 set -euo pipefail
+case ${1:-} in -h|--help) sed -n '2,3p' "$0"; exit 0 ;; esac
 
 packages=(
   cmake ninja-build g++ pkg-config

@@ -18,6 +18,7 @@ while [ $# -gt 0 ]; do
     --wiring) ihu_value "$@"; wiring=$2; shift 2 ;;
     --generations) ihu_value "$@"; generations=$2; shift 2 ;;
     --seed) ihu_value "$@"; seed=$2; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done

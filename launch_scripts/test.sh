@@ -6,6 +6,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$root/launch_scripts/lib.sh"
 build=${IHU_BUILD_DIR:-$root/build}
+case ${1:-} in -h|--help) sed -n '2,4p' "$0"; exit 0 ;; esac
 "$root/launch_scripts/build.sh"
 cd "$build"
 # one test at a time: the multi-process tests want both cores

@@ -58,6 +58,7 @@ std::vector<uint8_t> parse_ids(const std::string& text) {
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
   CLI::App cli{"Emulated DYNAMIXEL Protocol 2.0 servos on a pseudo-terminal"};
+  ihu::add_version_flag(cli);
   std::string ids_text = "1";
   std::string link;
   double latency_ms = 0.5, drop = 0, time_constant_s = 0.02, max_speed = 3400;

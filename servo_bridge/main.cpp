@@ -18,6 +18,7 @@
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
   CLI::App cli{"Servo-bus bridge of one IHU society (DYNAMIXEL Protocol 2.0), over Fast DDS"};
+  ihu::add_version_flag(cli);
   std::string robot_name, bus_file, port, host, wiring = "relay";
   uint32_t society = 0;
   int domain = ihu::dds::default_domain();

@@ -8,12 +8,17 @@
 #include <iostream>
 #include <string>
 
+#include "ihu_version.h"
 #include "society/input_error.hpp"
 
 namespace ihu {
 
 // Use as `try { cli.parse(argc, argv); } catch (const CLI::ParseError& e) { return
 // command_line_exit(cli, e); }`.
+// `--version`: the project's version and the commit it was configured from (CMake writes
+// ihu_version.h).
+inline void add_version_flag(CLI::App& app) { app.set_version_flag("--version", std::string("ihu_society ") + IHU_VERSION); }
+
 inline int command_line_exit(const CLI::App& app, const CLI::ParseError& error) {
   if (error.get_exit_code() == 0) return app.exit(error);  // --help
   std::cerr << "command line: " << error.what() << std::endl;

@@ -39,6 +39,25 @@ std::string config_text() {
   return testing::read_text(testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt");
 }
 
+// Every binary says which build it is (--version: the project's version and commit), and
+// every launcher what it takes (--help), each with exit 0.
+TEST(BadInputTest, EveryBinaryHasVersionAndEveryLauncherHelp) {
+  for (const char* binary : {"evolver_node", "physics_node", "ihu_node", "servo_bridge_node", "servo_emulator",
+                             "emergency_stop", "physics_bench", "pole_bench", "crawl_bench", "clone_society",
+                             "regulator_probe", "physics_study", "burst_bench"}) {
+    const Outcome o = run(binary, {"--version"});
+    EXPECT_EQ(o.code, 0) << binary << ": " << o.output;
+    EXPECT_EQ(o.output.rfind("ihu_society 0.", 0), 0u) << binary << ": " << o.output;
+  }
+  for (const char* launcher : {"run.sh", "evolve.sh", "society.sh", "aibo_experiments.sh", "park_runs.sh", "build.sh",
+                               "test.sh", "bootstrap.sh"}) {
+    std::string out;
+    const int code = testing::run_command({(testing::source_dir() / "launch_scripts" / launcher).string(), "--help"}, out);
+    EXPECT_EQ(code, 0) << launcher << ": " << out;
+    EXPECT_NE(out.find(launcher), std::string::npos) << launcher << " does not name itself: " << out;
+  }
+}
+
 TEST(BadInputTest, UnknownRobot) {
   expect_one_clear_line(run("physics_node", {"--robot", "no_such_robot", "--society", "0"}),
                         {"robot", "no_such_robot"});
