@@ -93,6 +93,21 @@ TEST(ChampionTest, AiboStandUpChampionReproducesItsFitness) {
   EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
 }
 
+// The best stand-up so far (docs/results.md, "Per-IHU CMA-ES"; not a solution: four paws at
+// 87 % of the stand height, short of issue 16's 90 %), found by one CMA-ES per IHU: its
+// fitness bit for bit from lying, on four paws, the trunk above the crouches of every ESP run.
+TEST(ChampionTest, AiboStandUpByPerIhuCmaesReproducesItsFitnessOnFourPaws) {
+  const LoadedChampion c = load_champion(testing::source_dir() / "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_seed1.pbtxt",
+                                         testing::source_dir() / "robots");
+  const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
+  ASSERT_EQ(starts.size(), 1u);
+  EXPECT_EQ(starts.front().pose, "lying");
+  const EpisodeResult r = run_inprocess(c, starts).front();
+  EXPECT_EQ(r.fitness, c.champion.fitness());
+  EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
+  EXPECT_GT(r.measurement("final_height_m", 0), 0.12);
+}
+
 // The best walks so far (docs/results.md), on the rigid model and on compliant paws: each
 // one's fitness under the rules it was measured with, bit for bit, and every rule kept for
 // the whole 20 s episode.
