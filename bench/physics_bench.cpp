@@ -103,18 +103,12 @@ int engines_run(const std::string& robot_name, int ticks, double period, int sub
     ihu::physics::Placement lying;
     lying.pose = &robot.pose("lying");
     ihu::mujoco::MujocoWorld world(mujoco, lying, settings);
-    ihu::scripted::step_toward(world, robot, robot.pose("lying"), 30);
-    ihu::scripted::step_toward(world, robot, robot.pose("stand"), 283);
-    std::vector<double> raw;
-    world.read_devices(raw);
-    int paws = 0;
-    for (const auto& d : robot.devices) {
-      if (d.type == ihu::schema::Device::CONTACT && raw[static_cast<std::size_t>(robot.device_index(d.name))] > 0.5) ++paws;
-    }
+    const ihu::scripted::StandUpOutcome mj = ihu::scripted::stand_up_in(world, robot);
+    const auto paws = [](const ihu::scripted::StandUpOutcome& o) { return o.paws[0] + o.paws[1] + o.paws[2] + o.paws[3]; };
     std::cout << std::fixed << std::setprecision(4) << "scripted stand-up, " << bullet.seconds << " s: bullet trunk "
-              << bullet.base.z_m << " m, pitch " << bullet.base.pitch_rad << " rad, "
-              << bullet.paws[0] + bullet.paws[1] + bullet.paws[2] + bullet.paws[3] << " paws; mujoco trunk "
-              << world.base().z_m << " m, pitch " << world.base().pitch_rad << " rad, " << paws << " paws\n";
+              << bullet.base.z_m << " m, pitch " << bullet.base.pitch_rad << " rad, " << paws(bullet)
+              << " paws; mujoco trunk " << mj.base.z_m << " m, pitch " << mj.base.pitch_rad << " rad, " << paws(mj)
+              << " paws\n";
   }
   std::cout << std::fixed << std::setprecision(1) << "robot " << robot_name << ": " << rounds << " rounds of "
             << ticks << " control periods (" << episodes << " episodes) on each engine, period "

@@ -22,7 +22,6 @@ namespace {
 constexpr double kStandJ1 = -0.08726646259971647, kStandJ2 = 0.05235987755982989,
                  kStandJ3 = 0.5235987755982988;
 constexpr double kPi = 3.14159265358979323846;
-constexpr const char* kPaws[] = {"lf_paw", "rf_paw", "lh_paw", "rh_paw"};
 
 // One leg's kinematics from the URDF: trunk -> J1 -> J2 -> J3 -> paw link origin.
 class Leg {
@@ -117,18 +116,7 @@ StandUpOutcome scripted_stand_up(const RobotDescription& robot, const std::share
   physics::Placement placement;
   placement.pose = &robot.pose("lying");
   physics::World world(model, placement, settings);
-  step_toward(world, robot, robot.pose("lying"), 30);  // settle
-  step_toward(world, robot, robot.pose("stand"), 283);
-  StandUpOutcome out;
-  out.base = world.base();
-  out.seconds = world.time_s();
-  std::vector<double> raw;
-  world.read_devices(raw);
-  for (std::size_t p = 0; p < 4; ++p) {
-    const int i = robot.device_index(kPaws[p]);
-    out.paws[p] = i >= 0 && raw[static_cast<std::size_t>(i)] > 0.5 ? 1 : 0;
-  }
-  return out;
+  return stand_up_in(world, robot);
 }
 
 // Signed distance (m) from `p` to the boundary of the convex hull of `support` (the paws down),

@@ -16,6 +16,9 @@
 
 namespace ihu::scripted {
 
+// The Aibo's paw switches, in StandUpOutcome::paws order.
+inline constexpr const char* kPaws[] = {"lf_paw", "rf_paw", "lh_paw", "rh_paw"};
+
 // A world with the robot placed in Sony's stand.
 physics::World stand_world(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
                            const physics::WorldSettings& settings);
@@ -58,6 +61,22 @@ struct StandUpOutcome {
 };
 StandUpOutcome scripted_stand_up(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
                                  const physics::WorldSettings& settings);
+// The same script in `world` (Bullet's or MuJoCo's), which the caller placed in the lying pose.
+template <class World>
+StandUpOutcome stand_up_in(World& world, const RobotDescription& robot) {
+  step_toward(world, robot, robot.pose("lying"), 30);  // settle
+  step_toward(world, robot, robot.pose("stand"), 283);
+  StandUpOutcome out;
+  out.base = world.base();
+  out.seconds = world.time_s();
+  std::vector<double> raw;
+  world.read_devices(raw);
+  for (std::size_t p = 0; p < 4; ++p) {
+    const int i = robot.device_index(kPaws[p]);
+    out.paws[p] = i >= 0 && raw[static_cast<std::size_t>(i)] > 0.5 ? 1 : 0;
+  }
+  return out;
+}
 
 // The walk's scripted crawls (bench/crawl_bench.cpp's comment: the lateral sequence LF, RH, RF,
 // LH with J1 ramps and a half-sine knee bend, or paw paths in the trunk frame).

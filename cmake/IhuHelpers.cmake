@@ -5,7 +5,7 @@ function(ihu_warnings target)
 endfunction()
 
 # One line per test: ihu_add_test(name SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l] [SERIAL])
-# SERIAL: ctest runs it alone (a test that measures wall-clock timing).
+# SERIAL: ctest runs it alone (a test that measures wall-clock timing, or counts shared files).
 function(ihu_add_test name)
   cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})

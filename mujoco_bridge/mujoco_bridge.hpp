@@ -28,7 +28,7 @@ class MujocoBridge : public Bridge {
  private:
   RobotDescription robot_;
   std::shared_ptr<const physics::RobotModel> robot_model_;
-  std::shared_ptr<const MujocoModel> model_;  // compiled for model_dt_s_
+  std::shared_ptr<const MujocoModel> model_;  // compiled for steps of model_dt_s_ (the last episode's)
   double model_dt_s_ = 0;
   std::unique_ptr<MujocoWorld> world_;
 };

@@ -23,12 +23,12 @@ using physics::ShapeKind;
 
 namespace {
 
-constexpr double kGravity_m_s2 = 9.81;
-// as physics::World: a contact this close or closer counts as touching; position servos close
-// the error with this time constant; an actuator without max_effort is this strong
-constexpr double kContactDistance_m = 0.001;
-constexpr double kServoTimeConstant_s = 0.02;
-constexpr double kUnlimitedEffort = 1000;
+// as physics::World (physics_node/world.hpp): gravity, when a contact touches, the servos'
+// time constant, an unlimited actuator's effort
+using physics::kContactDistance_m;
+using physics::kGravity_m_s2;
+using physics::kServoTimeConstant_s;
+using physics::kUnlimitedEffort;
 // The servo's velocity loop: force = kv (speed target - joint speed), at most the effort, as
 // Bullet's motor constraint (which reaches the target speed within a step when the effort
 // allows). kv = the joint's inertia (MuJoCo's dof_M0) / (kServoLoopSteps x the step): the loop
@@ -265,6 +265,8 @@ struct MujocoWorld::Impl {
   double force_threshold_n = 0;
   std::vector<btVector3> point_velocity_m_s, acceleration_m_s2;
   std::vector<char> link_touches;
+  std::vector<double> link_force_n;                 // contact_switch: normal force per link
+  std::vector<btVector3> scratch_point_velocity_m_s;  // step(): this tick's, before the swap
   bool touched_obstacle = false;
   long long ticks = 0;
 
@@ -273,8 +275,12 @@ struct MujocoWorld::Impl {
       : shared(std::move(model)), robot(*shared->robot), settings(s) {
     if (placement.pose == nullptr) throw std::invalid_argument("MujocoWorld: Placement.pose is required");
     dt_s = settings.control_period_s / std::max(settings.substeps, 1);
-    m = mj_copyModel(nullptr, shared->m);
-    m->opt.timestep = dt_s;
+    if (dt_s != shared->dt_s) {
+      // the contacts' stiffness was compiled for the model's step
+      throw std::invalid_argument("MujocoWorld: a model compiled for steps of " + std::to_string(shared->dt_s) +
+                                  " s, the world steps " + std::to_string(dt_s) + " s");
+    }
+    m = mj_copyModel(nullptr, shared->m);  // this world's own: update_servos changes its gains
     d = mj_makeData(m);
     place(placement);
     build_devices();
@@ -411,7 +417,8 @@ struct MujocoWorld::Impl {
   // switch's normal force)
   bool scan_contacts(bool record_links) {
     if (record_links) std::fill(link_touches.begin(), link_touches.end(), 0);
-    std::vector<double> force(record_links && force_threshold_n > 0 ? link_touches.size() : 0, 0.0);
+    const bool by_force = record_links && force_threshold_n > 0;
+    if (by_force) link_force_n.assign(link_touches.size(), 0.0);
     bool box = false;
     for (int c = 0; c < d->ncon; ++c) {
       const mjContact& con = d->contact[c];
@@ -420,16 +427,18 @@ struct MujocoWorld::Impl {
       if ((l1 < 0) == (l2 < 0)) continue;
       const int link = l1 >= 0 ? l1 : l2;
       const int other = l1 >= 0 ? con.geom2 : con.geom1;
-      if (!force.empty()) {
+      if (by_force) {
         mjtNum f[6];
         mj_contactForce(m, d, c, f);
-        force[static_cast<std::size_t>(link)] += f[0];
+        link_force_n[static_cast<std::size_t>(link)] += f[0];
       }
       if (con.dist > kContactDistance_m) continue;
       if (shared->box_geom[static_cast<std::size_t>(other)]) box = true;
-      if (record_links && force.empty()) link_touches[static_cast<std::size_t>(link)] = 1;
+      if (record_links && !by_force) link_touches[static_cast<std::size_t>(link)] = 1;
     }
-    for (std::size_t l = 0; l < force.size(); ++l) link_touches[l] = force[l] >= force_threshold_n ? 1 : 0;
+    if (by_force) {
+      for (std::size_t l = 0; l < link_touches.size(); ++l) link_touches[l] = link_force_n[l] >= force_threshold_n ? 1 : 0;
+    }
     return box;
   }
 
@@ -536,12 +545,12 @@ void MujocoWorld::step() {
   }
   ++w.ticks;
   w.scan_contacts(true);
-  std::vector<btVector3> now;
+  std::vector<btVector3>& now = w.scratch_point_velocity_m_s;
   w.point_velocities(now);
   for (std::size_t i = 0; i < now.size(); ++i) {
     w.acceleration_m_s2[i] = (now[i] - w.point_velocity_m_s[i]) / w.settings.control_period_s;
   }
-  w.point_velocity_m_s = std::move(now);
+  std::swap(w.point_velocity_m_s, now);
 }
 
 double MujocoWorld::joint_position(std::size_t device) const {

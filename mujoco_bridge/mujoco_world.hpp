@@ -32,6 +32,8 @@ std::string mjcf_text(const physics::RobotModel& model, double dt_s);
 
 class MujocoWorld {
  public:
+  // `settings` must step at the model's step (control period / substeps = build_mujoco_model's
+  // dt_s); throws std::invalid_argument otherwise.
   MujocoWorld(std::shared_ptr<const MujocoModel> model, const physics::Placement& placement,
               const physics::WorldSettings& settings);
   ~MujocoWorld();

@@ -22,33 +22,24 @@ Placement placement_for(const RobotDescription& robot, const EpisodeStart& start
 PhysicsBridge::PhysicsBridge(RobotDescription robot)
     : robot_(std::move(robot)), model_(build_robot_model(robot_)) {}
 
-void PhysicsBridge::begin_episode(const EpisodeStart& start) {
+WorldSettings settings_for(const EpisodeStart& start) {
   if (!(start.control_period_s > 0) || start.substeps < 1 || start.ticks < 1) {
     throw std::invalid_argument("episode needs a positive control period, substeps and ticks");
   }
+  return WorldSettings{start.control_period_s, start.substeps, start.physics};
+}
+
+void PhysicsBridge::begin_episode(const EpisodeStart& start) {
+  const WorldSettings settings = settings_for(start);
   // a fresh world per episode: a reset is bit-identical by construction
   world_.reset();
-  world_ =
-      std::make_unique<World>(model_, placement_for(robot_, start),
-                              WorldSettings{start.control_period_s, start.substeps, start.physics});
+  world_ = std::make_unique<World>(model_, placement_for(robot_, start), settings);
 }
 
 void PhysicsBridge::read_devices(std::vector<double>& raw) { world_->read_devices(raw); }
 
 void PhysicsBridge::advance(const std::vector<int>& commands, TickRecord& record) {
-  world_->command(commands);
-  world_->step();
-  const BaseState b = world_->base();
-  record.time_s = world_->time_s();
-  record.x_m = b.x_m;
-  record.y_m = b.y_m;
-  record.z_m = b.z_m;
-  record.roll_rad = b.roll_rad;
-  record.pitch_rad = b.pitch_rad;
-  record.yaw_rad = b.yaw_rad;
-  world_->read_devices(record.devices);
-  record.commands = commands;
-  record.touched_obstacle = world_->touched_obstacle();
+  advance_world(*world_, commands, record);
 }
 
 void PhysicsBridge::torque_off() {

@@ -12,6 +12,29 @@ namespace ihu::physics {
 // blend, as the physics bridge builds its world (bench tools build theirs the same way).
 Placement placement_for(const RobotDescription& robot, const EpisodeStart& start);
 
+// The settings an episode asks for; throws std::invalid_argument for a period, substep count
+// or length no world can run.
+WorldSettings settings_for(const EpisodeStart& start);
+
+// One control period of `world` (this Bullet World or mujoco::MujocoWorld: the same calls),
+// described in `record` as Bridge::advance does.
+template <class World>
+void advance_world(World& world, const std::vector<int>& commands, TickRecord& record) {
+  world.command(commands);
+  world.step();
+  const BaseState b = world.base();
+  record.time_s = world.time_s();
+  record.x_m = b.x_m;
+  record.y_m = b.y_m;
+  record.z_m = b.z_m;
+  record.roll_rad = b.roll_rad;
+  record.pitch_rad = b.pitch_rad;
+  record.yaw_rad = b.yaw_rad;
+  world.read_devices(record.devices);
+  record.commands = commands;
+  record.touched_obstacle = world.touched_obstacle();
+}
+
 class PhysicsBridge : public Bridge {
  public:
   // Builds the immutable model once; throws InputError for what Bullet cannot represent.

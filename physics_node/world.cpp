@@ -27,13 +27,6 @@
 namespace ihu::physics {
 namespace {
 
-constexpr double kGravity_m_s2 = 9.81;
-// a manifold point this close or closer counts as touching
-constexpr double kContactDistance_m = 0.001;
-// position servos close the error with this time constant (at least one substep)
-constexpr double kServoTimeConstant_s = 0.02;
-// an actuator without max_effort: strong enough for any robot here, N m or N
-constexpr double kUnlimitedEffort = 1000;
 
 // user indices of the static collision objects
 constexpr int kGroundTag = 1;

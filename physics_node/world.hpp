@@ -37,6 +37,15 @@ struct Placement {
 };
 inline constexpr double kRestClearance_m = 0.001;
 
+// The model every engine simulates alike (this Bullet world and mujoco_bridge's MuJoCo one):
+inline constexpr double kGravity_m_s2 = 9.81;
+// a contact this close or closer counts as touching (a paw switch closes)
+inline constexpr double kContactDistance_m = 0.001;
+// position servos close the error with this time constant (at least one substep)
+inline constexpr double kServoTimeConstant_s = 0.02;
+// an actuator without max_effort: strong enough for any robot here, N m or N
+inline constexpr double kUnlimitedEffort = 1000;
+
 // Pose of the base link in the world frame.
 struct BaseState {
   double x_m = 0;

@@ -30,7 +30,9 @@ ihu_add_test(posture_test SOURCES posture_test.cpp LIBS ihu::tasks)
 ihu_add_test(walk_rules_test SOURCES walk_rules_test.cpp LIBS ihu::tasks)
 ihu_add_test(gait_test SOURCES gait_test.cpp LIBS ihu::evolver)
 ihu_add_test(workers_test SOURCES workers_test.cpp LIBS ihu::society)
-ihu_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS ihu::society TIMEOUT 300)
+# SERIAL: TermOfADdsEvolverLeavesNoSharedMemoryFilesBehind counts the files /dev/shm gains, which
+# another DDS test running beside it would add to
+ihu_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS ihu::society TIMEOUT 300 SERIAL)
 ihu_add_test(pole_test SOURCES pole_test.cpp LIBS ihu_pole TIMEOUT 300)
 
 # The servo bus: DYNAMIXEL Protocol 2.0 packets and the emulated bus on a pseudo-terminal.

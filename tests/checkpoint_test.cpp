@@ -150,12 +150,7 @@ TEST_F(CheckpointTest, TermOfADdsEvolverLeavesNoSharedMemoryFilesBehind) {
                           "--society", "0", "--domain", domain, "--pool", "termtest", "--run-dir",
                           (*dir_ / "term_society").string()},
                          *dir_ / "term_society.log");
-  bool up = false;
-  for (int i = 0; i < 300 && !up; ++i) {
-    std::this_thread::sleep_for(100ms);
-    up = testing::read_text(*dir_ / "term_society/bridge_s0.log").find("all 4 IHUs up") != std::string::npos;
-  }
-  ASSERT_TRUE(up) << testing::read_text(*dir_ / "term_society.log");
+  ASSERT_TRUE(testing::wait_for_society(*dir_ / "term_society", 4)) << testing::read_text(*dir_ / "term_society.log");
   const fs::path log = *dir_ / "term_dds.log";
   {
     testing::Child evolver_process({evolver(), "evolve", "--config", config_.string(), "--run-dir",

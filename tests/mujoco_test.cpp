@@ -197,12 +197,7 @@ TEST(MujocoBridge, ADdsSocietyOnMujocoReplaysTheInProcessEpisodeBitForBit) {
                           "--society", "0", "--domain", domain, "--pool", "mujoco", "--engine", "mujoco", "--run-dir",
                           (dir / "run").string()},
                          dir / "society.log");
-  bool up = false;
-  for (int i = 0; i < 300 && !up; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    up = testing::read_text(dir / "run/bridge_s0.log").find("all 4 IHUs up") != std::string::npos;
-  }
-  ASSERT_TRUE(up) << testing::read_text(dir / "society.log");
+  ASSERT_TRUE(testing::wait_for_society(dir / "run", 4)) << testing::read_text(dir / "society.log");
   EXPECT_NE(testing::read_text(dir / "run/bridge_s0.log").find("engine mujoco"), std::string::npos);
   std::string dds;
   ASSERT_EQ(testing::run_command({evolver, "evaluate", "--champion", champion, "--domain", domain, "--pool", "mujoco"},

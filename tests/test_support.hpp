@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -72,6 +73,21 @@ inline std::string read_text(const std::filesystem::path& file) {
 
 // A DDS domain of this test run's own, so concurrent runs never meet.
 inline int private_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+// Waits (up to `timeout`) until a society started by society.sh with --run-dir RUN says its
+// bridge heard all `ihus` IHUs (RUN/bridge_s0.log); returns whether it did.
+inline bool wait_for_society(const std::filesystem::path& run_dir, int ihus,
+                             std::chrono::milliseconds timeout = std::chrono::milliseconds(30000)) {
+  const std::string up = "all " + std::to_string(ihus) + " IHUs up";
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream log(run_dir / "bridge_s0.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    if (text.find(up) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
 
 // A child process with stdout and stderr in `log`; stopped (TERM, then KILL) by PID.
 class Child {
