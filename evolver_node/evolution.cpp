@@ -375,7 +375,9 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       << opt.trial_count() << " trials x " << starts.size() << " episode(s) of "
       << episode_ticks(experiment) << " ticks per generation" << std::endl;
   if (shaping) {
-    out << "evolve: the optimiser ranks fitness + " << shaping->weight << " x closeness to pose '"
+    out << "evolve: the optimiser ranks ";
+    if (shaping->fitness_weight != 1) out << shaping->fitness_weight << " x ";
+    out << "fitness + " << shaping->weight << " x closeness to pose '"
         << experiment.task().shaping().pose() << "' (" << shaping->joints.size() << " joints)";
     if (shaping->relay_weight > 0)
       out << " + " << shaping->relay_weight << " x (1 - sensor relay error)";

@@ -246,6 +246,7 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     require_range(file, at + "weight", sh.weight(), 1e-12, 1e6);
     require_range(file, at + "min_scale_rad", sh.min_scale_rad(), 1e-6, 1e3);
     require_range(file, at + "relay_weight", sh.relay_weight(), 0.0, 1e6);
+    require_range(file, at + "fitness_weight", sh.fitness_weight(), 1e-12, 1e6);
     require_range(file, at + "ihu_credit_weight", sh.ihu_credit_weight(), 0.0, 1e6);
     require_range(file, at + "overshoot_scale_rad", sh.overshoot_scale_rad(), 0.0, 1e3);
     if (sh.overshoot_scale_rad() > 0 && sh.scale() != schema::FitnessShaping::START_DISTANCE) {
@@ -633,6 +634,7 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
   const schema::FitnessShaping& c = e.task().shaping();
   const bool from_start = c.scale() == schema::FitnessShaping::START_DISTANCE;
   FitnessShaping s;
+  s.fitness_weight = c.fitness_weight();
   s.weight = c.weight();
   s.relay_weight = c.relay_weight();
   s.lowest_term = from_start ? -1.0 : 0.0;

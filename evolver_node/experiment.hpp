@@ -98,6 +98,7 @@ struct FitnessShaping {
     int joint = -1;                 // index into `joints`
     std::string relay_measurement;  // relay_error_<sensor>
   };
+  double fitness_weight = 1;  // x the task's fitness
   double weight = 0;
   double relay_weight = 0;  // x (1 - sensor_relay_error)
   double lowest_term = 0;   // a joint's term is at least this (0, or -1 for START_DISTANCE)
@@ -111,12 +112,12 @@ struct FitnessShaping {
   double closeness(const EpisodeResult& r) const;
   // ihu_credit_weight x each IHU's own part, added to `credit` (one value per IHU)
   void add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const;
-  // what the optimiser ranks: the task's fitness + weight x closeness
+  // what the optimiser ranks: fitness_weight x the task's fitness + weight x closeness
   // + relay_weight x (1 - the result's sensor_relay_error)
   double fitness(const EpisodeResult& r) const {
     const double relay =
         relay_weight > 0 ? relay_weight * (1 - r.measurement("sensor_relay_error", 1)) : 0.0;
-    return r.fitness + weight * closeness(r) + relay;
+    return fitness_weight * r.fitness + weight * closeness(r) + relay;
   }
 };
 // Empty without task.shaping.

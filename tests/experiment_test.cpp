@@ -263,6 +263,14 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   }
   EXPECT_DOUBLE_EQ(with_credit.fitness(part), with_relay.fitness(part));  // the trial's own
 
+  // fitness_weight scales the task's own fitness and nothing else
+  schema::Experiment weighted = relayed;
+  weighted.mutable_task()->mutable_shaping()->set_fitness_weight(5);
+  EpisodeResult scored = part;
+  scored.fitness = 0.25;
+  EXPECT_DOUBLE_EQ(fitness_shaping(weighted, aibo)->fitness(scored),
+                   with_relay.fitness(scored) + 4 * 0.25);
+
   const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
     schema::Experiment k = e;
     set(k);
@@ -286,6 +294,10 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
               k.mutable_task()->mutable_shaping()->set_scale(schema::FitnessShaping::JOINT_RANGE);
               k.mutable_task()->mutable_shaping()->set_overshoot_scale_rad(0.3);
             }).find("task.shaping.overshoot_scale_rad: needs scale: START_DISTANCE"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_fitness_weight(0);
+            }).find("task.shaping.fitness_weight"),
             std::string::npos);
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(-1);
