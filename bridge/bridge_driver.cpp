@@ -446,6 +446,7 @@ void BridgeDriver::step() {
   bridge_.advance(commands_, record_);
   record_.tick = tick_;
   task_->on_tick(record_);
+  if (tick_observer_) tick_observer_(record_, outputs_);
 
   if (od.first) {
     od.first = false;

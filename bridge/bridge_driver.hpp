@@ -78,6 +78,10 @@ class BridgeDriver {
   void set_safety(SafetyLimits limits) { safety_ = limits; }
   // Where safety events (and nothing else) are told; default: nowhere.
   void set_event_log(std::function<void(const std::string&)> log) { event_log_ = std::move(log); }
+  // Told after every tick's advance (recordings): what the bridge observed and the IHUs'
+  // outputs of that tick, in device order. Default: nobody.
+  using TickObserver = std::function<void(const TickRecord&, const std::vector<double>& outputs)>;
+  void set_tick_observer(TickObserver observer) { tick_observer_ = std::move(observer); }
   uint64_t watchdog_torque_offs() const { return torque_offs_; }
   bool emergency_stopped() const { return !stopped_by_.empty(); }
   uint64_t emergency_stops() const { return emergency_stops_; }
@@ -172,6 +176,7 @@ class BridgeDriver {
   // the watchdog
   SafetyLimits safety_;
   std::function<void(const std::string&)> event_log_;
+  TickObserver tick_observer_;
   int incomplete_run_ = 0;         // incomplete ticks in a row
   bool holding_ = false;
   uint64_t hold_ticks_ = 0;        // this episode

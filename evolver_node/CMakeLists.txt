@@ -14,7 +14,7 @@ target_link_libraries(ihu_evolver PUBLIC ihu::optimizer ihu::society ihu::tasks)
 ihu_warnings(ihu_evolver)
 
 # The in-process composition: the one place the evolver side meets Bullet.
-add_library(ihu_composer STATIC composer.cpp)
+add_library(ihu_composer STATIC composer.cpp mcap_writer.cpp recording.cpp)
 add_library(ihu::composer ALIAS ihu_composer)
 target_link_libraries(ihu_composer PUBLIC ihu::evolver ihu::bridge ihu::physics_bridge ihu::mujoco_bridge)
 ihu_warnings(ihu_composer)

@@ -18,6 +18,7 @@
 #include "evolver_node/evolution.hpp"
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/gait.hpp"
+#include "evolver_node/recording.hpp"
 #include "evolver_node/svg_plot.hpp"
 #include "society/exact_text.hpp"
 #include "society/input_error.hpp"
@@ -255,7 +256,8 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
       {"--trajectory-csv", &options.trajectory_csv},
       {"--trajectory-svg", &options.trajectory_svg},
       {"--gait-csv", &options.gait_csv},
-      {"--gait-svg", &options.gait_svg}};
+      {"--gait-svg", &options.gait_svg},
+      {"--record", &options.record}};
   for (const auto& [flag, file] : outputs) {
     if (!file->empty()) require_writable_file(*file, flag);
   }
@@ -267,22 +269,58 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
   }
   EpisodeResult result;
   std::string mode;
-  if (options.inprocess) {
-    const std::string wiring = options.wiring.empty() ? experiment.wiring() : options.wiring;
-    const Engine engine = options.engine.empty() ? parse_engine(experiment.engine(), options.champion.string(), "experiment.engine")
-                                                 : parse_engine(options.engine, "command line", "--engine");
-    mode = "inprocess-" + wiring + (engine == Engine::kBullet ? "" : std::string("-") + engine_name(engine));
+  const std::string wiring = options.wiring.empty() ? experiment.wiring() : options.wiring;
+  const Engine engine = options.engine.empty() ? parse_engine(experiment.engine(), options.champion.string(), "experiment.engine")
+                                               : parse_engine(options.engine, "command line", "--engine");
+  // the episode in this process, every tick told to `recorder` if there is one
+  const auto run_inprocess = [&](EpisodeRecorder* recorder) {
     InProcessBus bus;
     InProcessSociety society(bus, champion.robot, parse_wiring(wiring, "--wiring"), 0, engine);
+    std::vector<LinkPose> links;
+    if (recorder) {
+      society.driver().set_tick_observer([&](const TickRecord& r, const std::vector<double>& o) {
+        society.bridge().link_poses(links);
+        recorder->on_tick(r, o, links);
+      });
+    }
     Farm farm(bus, FarmOptions{champion.robot.name});
     farm.wait_for_societies(1);
-    result = farm.run({request}).front();
+    return farm.run({request}).front();
+  };
+  std::unique_ptr<EpisodeRecorder> recorder;
+  if (!options.record.empty()) {
+    recorder = std::make_unique<EpisodeRecorder>(
+        options.record, champion.robot, episode,
+        std::map<std::string, std::string>{{"champion", options.champion.string()},
+                                           {"wiring", wiring},
+                                           {"engine", engine_name(engine)}});
+  }
+  if (options.inprocess) {
+    mode = "inprocess-" + wiring + (engine == Engine::kBullet ? "" : std::string("-") + engine_name(engine));
+    result = run_inprocess(recorder.get());
   } else {
     dds::DdsFabric fabric({options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool")});
     Farm farm(fabric, dds_farm_options(champion.robot.name));
     farm.wait_for_societies(1);
     mode = "dds";
     result = farm.run({request}).front();
+    if (recorder) {
+      // a DDS society's links are not on the wire: the same episode in this process, which
+      // the lockstep tick makes the same bit for bit (the digest says so)
+      const EpisodeResult replay = run_inprocess(recorder.get());
+      if (replay.trajectory_digest != result.trajectory_digest) {
+        std::ostringstream why;
+        why << "evaluate: --record: the in-process replay's trajectory digest " << std::hex
+            << replay.trajectory_digest << " differs from the DDS episode's "
+            << result.trajectory_digest << " (a society not of this build?); nothing recorded";
+        throw std::runtime_error(why.str());
+      }
+    }
+  }
+  if (recorder) {
+    recorder->finish(result);
+    std::cerr << "evaluate: recorded " << recorder->ticks() << " ticks to " << options.record.string()
+              << std::endl;
   }
   if (!options.trajectory_csv.empty()) {
     std::ostringstream csv;

@@ -39,6 +39,9 @@ struct EvaluateOptions {
   std::string rules;                // tasks with rules: "1,2,..." or "none"; empty: the champion's
   std::filesystem::path gait_csv;   // gait analysis (records every device's reading per tick)
   std::filesystem::path gait_svg;
+  // every tick as MCAP (evolver_node/recording.hpp); over DDS the episode is replayed
+  // in-process for it and must give the same trajectory digest
+  std::filesystem::path record;
 };
 
 // Both return the process exit code; they throw InputError for bad input.

@@ -25,6 +25,7 @@ class InProcessSociety {
 
   const BridgeDriver& driver() const { return *driver_; }
   BridgeDriver& driver() { return *driver_; }
+  const Bridge& bridge() const { return *bridge_; }
   const std::vector<std::unique_ptr<IhuUnit>>& units() const { return units_; }
 
  private:

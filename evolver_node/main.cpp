@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   v->add_option("--rules", evaluate.rules, "tasks with rules: the rules on, e.g. 1,2,3,4 or none (default: the champion's)");
   v->add_option("--gait-csv", evaluate.gait_csv, "write the gait analysis (feet down, speed, height, drift per tick) here");
   v->add_option("--gait-svg", evaluate.gait_svg, "draw the gait diagram, speed, height and heading drift here");
+  v->add_option("--record", evaluate.record, "write every tick as MCAP here (Foxglove, Lichtblick, view.sh)");
   std::filesystem::path plot_dir;
   std::string plot_robot = "robot";
   auto* p = cli.add_subcommand(

@@ -32,6 +32,15 @@ void MujocoBridge::advance(const std::vector<int>& commands, TickRecord& record)
   physics::advance_world(*world_, commands, record);
 }
 
+bool MujocoBridge::link_poses(std::vector<LinkPose>& out) const {
+  if (!world_) {
+    out.clear();
+    return false;
+  }
+  world_->link_poses(out);
+  return true;
+}
+
 void MujocoBridge::torque_off() {
   if (world_) world_->torque_off();
 }

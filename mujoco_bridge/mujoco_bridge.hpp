@@ -22,6 +22,7 @@ class MujocoBridge : public Bridge {
   void read_devices(std::vector<double>& raw) override;
   void advance(const std::vector<int>& commands, TickRecord& record) override;
   void torque_off() override;
+  bool link_poses(std::vector<LinkPose>& out) const override;
 
   const MujocoWorld* world() const { return world_.get(); }
 

@@ -571,6 +571,14 @@ physics::BaseState MujocoWorld::base() const {
   return s;
 }
 
+void MujocoWorld::link_poses(std::vector<LinkPose>& out) const {
+  const std::vector<physics::LinkModel>& links = impl_->robot.links();
+  out.resize(links.size());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    out[i] = physics::link_pose(impl_->com_frame(static_cast<int>(i)) * links[i].com_in_link.inverse());
+  }
+}
+
 void MujocoWorld::link_centres(std::vector<std::array<double, 3>>& out) const {
   const std::size_t count = impl_->robot.links().size();
   out.resize(count);

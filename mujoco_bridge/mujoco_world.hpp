@@ -48,6 +48,7 @@ class MujocoWorld {
   void step();
   double joint_position(std::size_t device) const;
   physics::BaseState base() const;
+  void link_poses(std::vector<LinkPose>& out) const;
   void link_centres(std::vector<std::array<double, 3>>& out) const;
   bool touched_obstacle() const;
   double time_s() const;

@@ -42,6 +42,15 @@ void PhysicsBridge::advance(const std::vector<int>& commands, TickRecord& record
   advance_world(*world_, commands, record);
 }
 
+bool PhysicsBridge::link_poses(std::vector<LinkPose>& out) const {
+  if (!world_) {
+    out.clear();
+    return false;
+  }
+  world_->link_poses(out);
+  return true;
+}
+
 void PhysicsBridge::torque_off() {
   if (world_) world_->torque_off();
 }

@@ -46,6 +46,7 @@ class PhysicsBridge : public Bridge {
   void read_devices(std::vector<double>& raw) override;
   void advance(const std::vector<int>& commands, TickRecord& record) override;
   void torque_off() override;
+  bool link_poses(std::vector<LinkPose>& out) const override;
 
   const RobotDescription& robot() const { return robot_; }
 

@@ -12,6 +12,7 @@
 #include <LinearMath/btTransform.h>
 #include <LinearMath/btVector3.h>
 
+#include "society/bridge.hpp"
 #include "society/robot_description.hpp"
 
 namespace ihu::physics {
@@ -85,6 +86,12 @@ class RobotModel {
   std::vector<LinkModel> links_;
   std::vector<DeviceModel> devices_;
 };
+
+// A transform as a bridge's LinkPose.
+inline LinkPose link_pose(const btTransform& t) {
+  const btQuaternion q = t.getRotation();
+  return {t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z(), q.x(), q.y(), q.z(), q.w()};
+}
 
 // Friction of a link without a link_contact entry: 1, so the ground or box friction rules.
 inline constexpr double kDefaultLinkFriction = 1.0;

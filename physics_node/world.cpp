@@ -570,6 +570,20 @@ BaseState World::base() const {
   return s;
 }
 
+void World::link_poses(std::vector<LinkPose>& out) const {
+  const btMultiBody& b = *impl_->body;
+  const std::vector<LinkModel>& links = impl_->model->links();
+  out.resize(links.size());
+  for (int i = -1; i < b.getNumLinks(); ++i) {
+    // the base as base() has it, to the bit
+    const btTransform com = i < 0 ? b.getBaseWorldTransform()
+                                  : btTransform(b.localFrameToWorld(i, btMatrix3x3::getIdentity()),
+                                                b.localPosToWorld(i, btVector3(0, 0, 0)));
+    out[static_cast<std::size_t>(i + 1)] =
+        link_pose(com * links[static_cast<std::size_t>(i + 1)].com_in_link.inverse());
+  }
+}
+
 void World::link_centres(std::vector<std::array<double, 3>>& out) const {
   const btMultiBody& b = *impl_->body;
   out.resize(static_cast<std::size_t>(b.getNumLinks()) + 1);

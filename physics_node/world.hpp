@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "society/bridge.hpp"
 #include "society/messages.hpp"
 #include "society/robot_description.hpp"
 
@@ -91,6 +92,8 @@ class World {
   // World-frame centre of mass of every link, in RobotModel::links() order (the base first):
   // for statics (centre of mass against the support polygon) and gait analysis.
   void link_centres(std::vector<std::array<double, 3>>& out) const;
+  // Every link's URDF frame in the world frame, in RobotModel::links() order (the base first).
+  void link_poses(std::vector<LinkPose>& out) const;
   // True if any robot link touched a world box during the last step().
   bool touched_obstacle() const;
   double time_s() const;

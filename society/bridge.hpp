@@ -22,6 +22,12 @@ struct TickRecord {
   bool touched_obstacle = false;     // any robot part touched an obstacle during the period
 };
 
+// A link's frame in the world frame: origin in m, orientation as a unit quaternion (x, y, z, w).
+struct LinkPose {
+  double x_m = 0, y_m = 0, z_m = 0;
+  double qx = 0, qy = 0, qz = 0, qw = 1;
+};
+
 // Thrown by a bridge whose robot failed, not the request (a servo bus that does not answer, a
 // robot that cannot reach the start): the driver answers the episode lost, so the evolver
 // counts it and sends it to another society. Anything else thrown fails the episode.
@@ -45,6 +51,13 @@ class Bridge {
   // Safety (the watchdog, an emergency stop): every actuator's torque off until the next
   // begin_episode, which turns it on again.
   virtual void torque_off() = 0;
+  // A simulated robot (recordings): every link's URDF frame in the world after the last
+  // advance (or begin_episode), in the physics model's link order (physics::RobotModel::links(),
+  // the base first), and true; a real robot's bridge cannot see its links and says false.
+  virtual bool link_poses(std::vector<LinkPose>& out) const {
+    out.clear();
+    return false;
+  }
 };
 
 }  // namespace ihu

@@ -50,3 +50,5 @@ add_test(NAME HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion
 set_tests_properties(HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneChampion PROPERTIES
                      TIMEOUT 400 ENVIRONMENT "IHU_BIN_DIR=${PROJECT_BINARY_DIR}/bin;IHU_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 ihu_add_test(mujoco_test SOURCES mujoco_test.cpp LIBS ihu::mujoco_bridge ihu::scripted_motion ihu::composer)
+# Recordings: MCAP read back by @mcap/core (viewer/, npm), in-process and over 33 DDS processes.
+ihu_add_test(recording_test SOURCES recording_test.cpp LIBS ihu::society TIMEOUT 300)

@@ -135,6 +135,7 @@ class Child {
     return exit_code();
   }
   int exit_code() const {
+    if (pid_ <= 0) return 127;  // never started (no such program): as a shell says it
     if (WIFEXITED(status_)) return WEXITSTATUS(status_);
     if (WIFSIGNALED(status_)) return -WTERMSIG(status_);
     return -1;
