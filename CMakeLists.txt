@@ -63,6 +63,7 @@ add_subdirectory(servo_bridge)
 add_subdirectory(ihu_node)
 add_subdirectory(evolver_node)
 add_subdirectory(bench)
+add_subdirectory(viewer)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

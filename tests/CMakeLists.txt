@@ -52,3 +52,5 @@ set_tests_properties(HostsTest.WorkersLocalSocietiesAndNamespaceHostsGiveOneCham
 ihu_add_test(mujoco_test SOURCES mujoco_test.cpp LIBS ihu::mujoco_bridge ihu::scripted_motion ihu::composer)
 # Recordings: MCAP read back by @mcap/core (viewer/, npm), in-process and over 33 DDS processes.
 ihu_add_test(recording_test SOURCES recording_test.cpp LIBS ihu::society TIMEOUT 300)
+# The replay viewer in headless Chromium (Debian's chromium; bootstrap.sh installs it).
+ihu_add_test(viewer_test SOURCES viewer_test.cpp LIBS ihu::society TIMEOUT 600)
