@@ -31,7 +31,7 @@ echo "run.sh: $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo 
 
 echo "run.sh: the champion replayed for 20 s (twice the evaluation time), in-process:"
 result=$("${IHU_BIN_DIR:-${IHU_BUILD_DIR:-$root/build}/bin}/evolver_node" evaluate --champion "$run_dir/champion.pbtxt" --inprocess \
-  --duration-s 20 --trajectory-csv "$run_dir/replay_trajectory.csv")
+  --duration-s 20 --trajectory-csv "$run_dir/replay_trajectory.csv" --record "$run_dir/replay.mcap")
 echo "$result" > "$run_dir/replay.json"
 echo "$result"
 value() { echo "$result" | sed -n "s/.*\"$1\":\\([^,}]*\\).*/\\1/p"; }
@@ -47,3 +47,4 @@ awk -v h="$height" -v m="$movements" -v p="$paws" -v t="$ticks" -v b="$best" 'BE
 echo "run.sh: champion  $run_dir/champion.pbtxt"
 echo "run.sh: log       $run_dir/evolver.log (and one log per process), per generation $run_dir/generations.csv, $run_dir/best_trials.csv"
 echo "run.sh: plot      $run_dir/fitness.svg"
+echo "run.sh: watch it  ./launch_scripts/view.sh $run_dir/replay.mcap  (then open the address it prints; docs/recordings.md)"
