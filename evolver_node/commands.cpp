@@ -371,7 +371,7 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
       const long mark = broken > 0 ? std::lround(result.measurement("broken_tick")) : -1;
       write_file_atomically(options.gait_svg, gait_svg(gait, title.str(), mark));
     }
-    out << gait_summary(gait) << std::endl;
+    std::cerr << gait_summary(gait) << std::endl;  // stdout holds the one JSON line only
   }
   out << json_result(result, champion.robot.name, mode, episode) << std::endl;
   return 0;

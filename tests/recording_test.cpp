@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <regex>
 #include <string>
@@ -159,6 +160,25 @@ TEST(RecordingTest, ARecordingThatCannotBeWrittenIsRefusedBeforeTheEpisode) {
             2);
   EXPECT_NE(out.find("--record: its directory does not exist"), std::string::npos) << out;
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+// evaluate's stdout is its one JSON line, whatever else it is asked for: the gait summary, the
+// recording's line and the farm's go to stderr (a script can pipe stdout to a JSON reader)
+TEST(RecordingTest, EvaluatesStdoutIsTheOneJsonLineWhateverElseItWrites) {
+  testing::ScratchDir dir("ihu_evaluate_stdout");
+  const std::string command = evolver() + " evaluate --inprocess --champion " +
+                              (testing::source_dir() / "robots/aibo_ers7/champions/walk_seed1.pbtxt").string() +
+                              " --duration-s 2 --gait-svg " + (dir / "gait.svg").string() + " --record " +
+                              (dir / "walk.mcap").string() + " 2>" + (dir / "stderr.txt").string();
+  std::string out;
+  ASSERT_EQ(testing::run_command({"/bin/sh", "-c", command}, out), 0) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_EQ(out.rfind("{\"robot\":\"aibo_ers7\"", 0), 0u) << out;
+  EXPECT_EQ(out.back(), '\n');
+  EXPECT_EQ(out[out.size() - 2], '}') << out;
+  const std::string err = testing::read_text(dir / "stderr.txt");
+  EXPECT_NE(err.find("duty factor"), std::string::npos) << err;
+  EXPECT_NE(err.find("evaluate: recorded 63 ticks"), std::string::npos) << err;
 }
 
 }  // namespace
