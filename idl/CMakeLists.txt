@@ -14,6 +14,32 @@ target_include_directories(ihu_dds_types SYSTEM PUBLIC ${gen_dir})
 target_link_libraries(ihu_dds_types PUBLIC fastcdr fastrtps)
 set_target_properties(ihu_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ROS 2 interfaces (idl/ros2/README.md): each generated under its package's folder, with ROS 2's
+# DDS type names (-typeros2); only a file's own type is compiled from its folder.
+set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/ros2_gen)
+set(ros2_sources)
+foreach(type builtin_interfaces/msg/Time std_msgs/msg/Header sensor_msgs/msg/JointState
+             geometry_msgs/msg/Point geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose
+             geometry_msgs/msg/PoseStamped)
+  get_filename_component(dir ${type} DIRECTORY)
+  get_filename_component(name ${type} NAME)
+  set(out ${ros2_gen_dir}/${dir})
+  add_custom_command(
+    OUTPUT ${out}/${name}.cxx ${out}/${name}PubSubTypes.cxx ${out}/${name}.h ${out}/${name}PubSubTypes.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${FASTDDSGEN} -typeros2 -replace -I ${CMAKE_CURRENT_SOURCE_DIR}/ros2 -d ${out}
+            ${CMAKE_CURRENT_SOURCE_DIR}/ros2/${type}.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros2/${type}.idl
+    COMMENT "fastddsgen -typeros2 ${type}.idl"
+    VERBATIM)
+  list(APPEND ros2_sources ${out}/${name}.cxx ${out}/${name}PubSubTypes.cxx)
+endforeach()
+add_library(ihu_ros2_types STATIC ${ros2_sources})
+add_library(ihu::ros2_types ALIAS ihu_ros2_types)
+target_include_directories(ihu_ros2_types SYSTEM PUBLIC ${ros2_gen_dir})
+target_link_libraries(ihu_ros2_types PUBLIC fastcdr fastrtps)
+set_target_properties(ihu_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # File schemas: Protobuf.
 add_library(ihu_schema STATIC robot.proto experiment.proto champion.proto checkpoint.proto servo_bus.proto)
 add_library(ihu::schema ALIAS ihu_schema)

@@ -5,7 +5,7 @@
 #   society.sh --robot NAME --society K [--wiring mesh|relay] [--domain D] [--pool P]
 #              [--run-dir DIR] [--lan [--discovery-server IP:PORT]] [--host LABEL]
 #              [--real-time [--deadline-fraction F]] [--bridge physics|servo [--port PATH] [--bus FILE]]
-#              [--engine bullet|mujoco]
+#              [--engine bullet|mujoco] [--ros2]
 # The society serves any evolver of its pool (default 'default'; evolver_node evolve --pool P)
 # on its DDS domain. --lan: over UDP on every interface, for an evolver on another host
 # (docs/hosts.md); --discovery-server: where multicast is absent. Society ids must be unique
@@ -14,10 +14,12 @@
 # period, default 0.5) counts as hold (docs/bridges.md). --bridge servo: the robot is on a
 # DYNAMIXEL bus (servo_bridge_node, always real time; --bus replaces its servo_bus.pbtxt, --port the port).
 # --engine: the physics bridge's engine (default bullet; mujoco: docs/bridges.md "MuJoCo").
+# --ros2: the physics bridge also publishes rt/joint_states and rt/trunk_pose under ROS 2's
+# names and QoS, for ROS 2 tools (docs/recordings.md "ROS 2 tools").
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-bridge=physics port_given=0 engine_given=0 robot="" society="" wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" pool=${IHU_POOL:-default} lan=0 servers="" host=""
+bridge=physics port_given=0 engine_given=0 ros2_given=0 robot="" society="" wiring=relay domain=${IHU_DOMAIN:-0} run_dir="" pool=${IHU_POOL:-default} lan=0 servers="" host=""
 while [ $# -gt 0 ]; do
   case $1 in
     --robot) ihu_value "$@"; robot=$2; shift 2 ;;
@@ -37,7 +39,8 @@ while [ $# -gt 0 ]; do
     --engine) ihu_value "$@"
               case $2 in bullet|mujoco) ;; *) echo "society.sh: --engine: must be bullet or mujoco (value '$2')" >&2; exit 2 ;; esac
               IHU_BRIDGE_ARGS+=(--engine "$2"); engine_given=1; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    --ros2) IHU_BRIDGE_ARGS+=(--ros2); ros2_given=1; shift ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "society.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -45,6 +48,7 @@ done
 case $bridge in
   physics) [ $port_given -eq 0 ] || { echo "society.sh: --port, --bus: only with --bridge servo" >&2; exit 2; } ;;
   servo) [ $engine_given -eq 0 ] || { echo "society.sh: --engine: only with --bridge physics (a servo bus is the robot itself)" >&2; exit 2; }
+         [ $ros2_given -eq 0 ] || { echo "society.sh: --ros2: only with --bridge physics" >&2; exit 2; }
          IHU_BRIDGE_BIN=servo_bridge_node
          # the servo bridge is always real time: drop the flag it does not take
          args=(); for a in "${IHU_BRIDGE_ARGS[@]}"; do [ "$a" = --real-time ] || args+=("$a"); done

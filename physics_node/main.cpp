@@ -10,6 +10,7 @@
 #include "bridge/bridge_driver.hpp"
 #include "bridge/bridge_node.hpp"
 #include "dds/dds_fabric.hpp"
+#include "dds/ros2_state.hpp"
 #include "mujoco_bridge/engine.hpp"
 #include "society/input_error.hpp"
 #include "society/shutdown_signal.hpp"
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1.0));
   std::string engine_text = "bullet";
   cli.add_option("--engine", engine_text, "physics engine: bullet (default) or mujoco");
+  bool ros2 = false;
+  cli.add_flag("--ros2", ros2,
+               "also publish rt/joint_states and rt/trunk_pose under ROS 2's names and QoS (dds/ros2_state.hpp)");
   int rt_priority = 0;
   cli.add_option("--rt-priority", rt_priority,
                  "real time: run the tick loop under SCHED_FIFO at this priority (1-99; needs root)")
@@ -78,6 +82,13 @@ int main(int argc, char** argv) {
     driver.set_abandon_after(std::chrono::milliseconds(abandon_ms));
     ihu::configure_safety(driver, safety, "physics_node");
     if (real_time) driver.set_real_time(deadline_fraction);
+    std::unique_ptr<ihu::dds::Ros2StatePublisher> ros2_state;
+    if (ros2) {
+      ros2_state = std::make_unique<ihu::dds::Ros2StatePublisher>(domain, robot);
+      driver.set_tick_observer([&ros2_state](const ihu::TickRecord& r, const std::vector<double>&) {
+        ros2_state->publish(r);
+      });
+    }
     if (rt_priority > 0) ihu::set_fifo_priority(rt_priority);
     auto endpoint = fabric.open(driver.endpoint_spec(),
                                 [&driver](const ihu::Message& m) { driver.on_message(m); });

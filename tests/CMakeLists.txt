@@ -54,3 +54,5 @@ ihu_add_test(mujoco_test SOURCES mujoco_test.cpp LIBS ihu::mujoco_bridge ihu::sc
 ihu_add_test(recording_test SOURCES recording_test.cpp LIBS ihu::society TIMEOUT 300)
 # The replay viewer in headless Chromium (Debian's chromium; bootstrap.sh installs it).
 ihu_add_test(viewer_test SOURCES viewer_test.cpp LIBS ihu::society TIMEOUT 600)
+# ROS 2 naming: a plain Fast DDS subscriber with ROS 2's names hears a society (physics_node --ros2).
+ihu_add_test(ros2_naming_test SOURCES ros2_naming_test.cpp LIBS ihu::society ihu::ros2_types TIMEOUT 300)
