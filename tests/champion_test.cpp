@@ -108,6 +108,23 @@ TEST(ChampionTest, AiboStandUpByPerIhuCmaesReproducesItsFitnessOnFourPaws) {
   EXPECT_GT(r.measurement("final_height_m", 0), 0.12);
 }
 
+// The stand-up solved (issue 16's bar: four paws at >= 90 % of the stand, 0.131 m), by one
+// CMA-ES per IHU with the task's own fitness weighted 5 (experiments/
+// aibo_stand_up_cmaes_per_ihu_task5.pbtxt): each shipped seed's fitness bit for bit from lying.
+TEST(ChampionTest, AiboStandUpsOfTheTaskWeightedPerIhuCmaesStandOnFourPawsAboveTheBar) {
+  for (const char* file : {"robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed3.pbtxt"}) {
+    SCOPED_TRACE(file);
+    const LoadedChampion c = load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
+    const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
+    ASSERT_EQ(starts.size(), 1u);
+    EXPECT_EQ(starts.front().pose, "lying");
+    const EpisodeResult r = run_inprocess(c, starts).front();
+    EXPECT_EQ(r.fitness, c.champion.fitness());
+    EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
+    EXPECT_GE(r.measurement("final_height_m", 0), 0.131);
+  }
+}
+
 // The best walks so far (docs/results.md), on the rigid model and on compliant paws: each
 // one's fitness under the rules it was measured with, bit for bit, and every rule kept for
 // the whole 20 s episode.
