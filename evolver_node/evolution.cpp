@@ -381,9 +381,15 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
         << experiment.task().shaping().pose() << "' (" << shaping->joints.size() << " joints)";
     if (shaping->relay_weight > 0)
       out << " + " << shaping->relay_weight << " x (1 - sensor relay error)";
+    if (shaping->survival_weight > 0)
+      out << " + " << shaping->survival_weight << " x the share of the episode run";
     if (shaping->ihu_credit_weight > 0)
       out << "; each IHU's neurons also get " << shaping->ihu_credit_weight
-          << " x its own part (joint term or 1 - relay error)";
+          << (experiment.task().shaping().lift_credit_cap() > 0
+                  ? " x its own part (a leg's actuator: its paw's lifts up to " +
+                        std::to_string(experiment.task().shaping().lift_credit_cap()) +
+                        ", over that; a sensor: 1 - relay error)"
+                  : std::string(" x its own part (joint term or 1 - relay error)"));
     out << "; the champion is judged on the task's fitness alone" << std::endl;
   }
   if (has_rules) {

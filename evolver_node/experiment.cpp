@@ -242,11 +242,25 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
   if (e.task().has_shaping()) {
     const auto& sh = e.task().shaping();
     const std::string at = "task.shaping.";
-    require_pose(file, at + "pose", robot, sh.pose());
-    require_range(file, at + "weight", sh.weight(), 1e-12, 1e6);
+    const bool lift_credit = sh.lift_credit_cap() > 0;
+    require_range(file, at + "lift_credit_cap", sh.lift_credit_cap(), 0, 10000);
+    if (lift_credit && e.task().name() != "walk") {
+      throw InputError(file, at + "lift_credit_cap",
+                       "needs task walk (the task that measures each paw's lifts), not " + e.task().name(),
+                       std::to_string(sh.lift_credit_cap()));
+    }
+    if (lift_credit && !(sh.ihu_credit_weight() > 0)) {
+      throw InputError(file, at + "lift_credit_cap", "needs ihu_credit_weight > 0 (it is a per-IHU credit)",
+                       std::to_string(sh.lift_credit_cap()));
+    }
+    // the pose is what the closeness and the joint credits measure: needed unless neither counts
+    const bool needs_pose = sh.weight() > 0 || (sh.ihu_credit_weight() > 0 && !lift_credit) || sh.has_pose();
+    if (needs_pose) require_pose(file, at + "pose", robot, sh.pose());
+    require_range(file, at + "weight", sh.weight(), lift_credit ? 0.0 : 1e-12, 1e6);
     require_range(file, at + "min_scale_rad", sh.min_scale_rad(), 1e-6, 1e3);
     require_range(file, at + "relay_weight", sh.relay_weight(), 0.0, 1e6);
     require_range(file, at + "fitness_weight", sh.fitness_weight(), 1e-12, 1e6);
+    require_range(file, at + "survival_weight", sh.survival_weight(), 0.0, 1e6);
     require_range(file, at + "ihu_credit_weight", sh.ihu_credit_weight(), 0.0, 1e6);
     require_range(file, at + "overshoot_scale_rad", sh.overshoot_scale_rad(), 0.0, 1e3);
     if (sh.overshoot_scale_rad() > 0 && sh.scale() != schema::FitnessShaping::START_DISTANCE) {
@@ -267,7 +281,7 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        "search per run)",
                        sh.pose());
     }
-    if (fitness_shaping(e, robot)->joints.empty()) {
+    if (needs_pose && fitness_shaping(e, robot)->joints.empty()) {
       throw InputError(file, at + "pose",
                        "no joint of the pose has a JOINT_ANGLE sensor on robot " + robot.name,
                        sh.pose());
@@ -618,7 +632,9 @@ void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> cr
   for (std::size_t i = 0; i < ihu_credit.size() && i < credit.size(); ++i) {
     const IhuCredit& c = ihu_credit[i];
     double part = 0;
-    if (c.joint >= 0) {
+    if (!c.lift_measurement.empty()) {
+      part = std::fmin(r.measurement(c.lift_measurement, 0), c.lift_cap) / c.lift_cap;
+    } else if (c.joint >= 0) {
       const double term = joint_term(r, joints[static_cast<std::size_t>(c.joint)]);
       part = std::isnan(term) ? 0.0 : term;
     } else if (!c.relay_measurement.empty()) {
@@ -635,12 +651,15 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
   const bool from_start = c.scale() == schema::FitnessShaping::START_DISTANCE;
   FitnessShaping s;
   s.fitness_weight = c.fitness_weight();
+  s.survival_weight = c.survival_weight();
+  s.episode_s = e.task().episode_s();
   s.weight = c.weight();
   s.relay_weight = c.relay_weight();
   s.lowest_term = from_start ? -1.0 : 0.0;
   std::vector<std::string> joint_names;  // of s.joints
   const schema::Pose& start = robot.pose(default_episode(e, robot).pose);
-  for (const auto& j : robot.pose(c.pose()).joint()) {
+  const google::protobuf::RepeatedPtrField<schema::JointValue> no_joints;
+  for (const auto& j : c.has_pose() ? robot.pose(c.pose()).joint() : no_joints) {
     for (std::size_t i = 0; i < robot.devices.size(); ++i) {
       const DeviceInfo& d = robot.devices[i];
       if (d.type != schema::Device::JOINT_ANGLE ||
@@ -670,7 +689,12 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         credit.relay_measurement = "relay_error_" + d.name;
       } else {
         const std::string& joint = robot.spec.device(static_cast<int>(i)).joint();
-        for (std::size_t k = 0; k < joint_names.size(); ++k) {
+        const int paw = c.lift_credit_cap() > 0 && !joint.empty() ? contact_below_joint(robot, joint) : -1;
+        if (paw >= 0) {
+          credit.lift_measurement = "lifts_" + robot.devices[static_cast<std::size_t>(paw)].name;
+          credit.lift_cap = c.lift_credit_cap();
+        }
+        for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {
           if (!joint.empty() && joint_names[k] == joint) credit.joint = static_cast<int>(k);
         }
       }

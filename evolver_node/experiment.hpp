@@ -2,6 +2,7 @@
 // Experiment configs: loading, validation (every field's range, against the robot), and
 // what the rest of the evolver derives from them.
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -93,12 +94,17 @@ struct FitnessShaping {
     double overshoot_scale_rad = 0;  // 0: as on the start's side
   };
   // What one IHU's neurons are credited with beside the trial's fitness (ihu_credit_weight):
-  // its joint's term (an actuator of a pose joint), 1 - its relay error (a sensor), or nothing.
+  // its paw's lifts up to a cap (an actuator of a leg, with lift_credit_cap), its joint's term
+  // (an actuator of a pose joint), 1 - its relay error (a sensor), or nothing.
   struct IhuCredit {
     int joint = -1;                 // index into `joints`
     std::string relay_measurement;  // relay_error_<sensor>
+    std::string lift_measurement;   // lifts_<paw> (lift_credit_cap), counted up to lift_cap
+    double lift_cap = 0;
   };
   double fitness_weight = 1;  // x the task's fitness
+  double survival_weight = 0;  // x time_s / episode_s
+  double episode_s = 1;
   double weight = 0;
   double relay_weight = 0;  // x (1 - sensor_relay_error)
   double lowest_term = 0;   // a joint's term is at least this (0, or -1 for START_DISTANCE)
@@ -113,11 +119,13 @@ struct FitnessShaping {
   // ihu_credit_weight x each IHU's own part, added to `credit` (one value per IHU)
   void add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const;
   // what the optimiser ranks: fitness_weight x the task's fitness + weight x closeness
-  // + relay_weight x (1 - the result's sensor_relay_error)
+  // + relay_weight x (1 - the result's sensor_relay_error) + survival_weight x time_s / episode_s
   double fitness(const EpisodeResult& r) const {
     const double relay =
         relay_weight > 0 ? relay_weight * (1 - r.measurement("sensor_relay_error", 1)) : 0.0;
-    return fitness_weight * r.fitness + weight * closeness(r) + relay;
+    const double survival =
+        survival_weight > 0 ? survival_weight * std::fmin(1.0, r.measurement("time_s", 0) / episode_s) : 0.0;
+    return fitness_weight * r.fitness + weight * closeness(r) + relay + survival;
   }
 };
 // Empty without task.shaping.

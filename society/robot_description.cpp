@@ -241,6 +241,23 @@ void validate_device(const std::string& file, const std::string& field,
 
 }  // namespace
 
+int contact_below_joint(const RobotDescription& robot, const std::string& joint) {
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(robot.urdf_xml);
+  if (!urdf) return -1;
+  const auto j = urdf->joints_.find(joint);
+  if (j == urdf->joints_.end()) return -1;
+  const std::string& top = j->second->child_link_name;
+  for (std::size_t i = 0; i < robot.devices.size(); ++i) {
+    const schema::Device& d = robot.spec.device(static_cast<int>(i));
+    if (d.type() != schema::Device::CONTACT) continue;
+    // from the sensor's link up to the root: does the path pass the joint's child link?
+    for (urdf::LinkConstSharedPtr l = urdf->getLink(d.link()); l; l = l->getParent()) {
+      if (l->name == top) return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
 int RobotDescription::device_index(const std::string& device_name) const {
   for (std::size_t i = 0; i < devices.size(); ++i) {
     if (devices[i].name == device_name) {

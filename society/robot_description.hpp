@@ -44,6 +44,11 @@ struct RobotDescription {
   const schema::Pose& pose(const std::string& name) const;
 };
 
+// The device index of the CONTACT sensor on a link below URDF joint `joint` (the paw at the end
+// of the leg the joint moves), or -1 if none is or the joint is unknown; the first such sensor
+// in device order if several are.
+int contact_below_joint(const RobotDescription& robot, const std::string& joint);
+
 // The largest change of device `index`'s target in one tick: its command step, no more than
 // the robot's safety.max_step_rad.
 double max_target_step(const RobotDescription& robot, std::size_t index);

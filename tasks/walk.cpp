@@ -46,7 +46,10 @@ WalkRuleSpec debounced(WalkRuleSpec spec, uint32_t contact_debounce_ticks) {
 }  // namespace
 
 Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t contact_debounce_ticks)
-    : rules_(debounced(walk_rule_spec(devices), contact_debounce_ticks), names_of(devices), rules) {
+    : rules_(debounced(walk_rule_spec(devices), contact_debounce_ticks), names_of(devices), rules),
+      paw_names_(devices.size()) {
+  for (const int p : rules_.spec().front_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
+  for (const int p : rules_.spec().back_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
 }
 
 void Walk::on_tick(const TickRecord& r) {
@@ -68,10 +71,12 @@ TaskOutcome Walk::finish() {
   const auto& broken = rules_.broken();
   out.fitness = broken ? 0.0 : height * distance;
   double front_lifts = 0, hind_lifts = 0;
+  std::vector<double> paw_lifts(paw_names_.size(), 0.0);
   const WalkRuleSpec& spec = rules_.spec();
   for (int p : rules_.lifts()) {
     const bool front = std::find(spec.front_paws.begin(), spec.front_paws.end(), p) != spec.front_paws.end();
     (front ? front_lifts : hind_lifts) += 1;
+    paw_lifts[static_cast<std::size_t>(p)] += 1;
   }
   out.measurements = {
       {"walk_height_m", height},
@@ -82,6 +87,10 @@ TaskOutcome Walk::finish() {
       {"front_lifts", front_lifts},
       {"hind_lifts", hind_lifts},
   };
+  // every paw's own lifts before the episode ended (lifts_<paw>: per-IHU credit for the walk)
+  for (std::size_t p = 0; p < paw_names_.size(); ++p) {
+    if (!paw_names_[p].empty()) out.measurements.push_back({"lifts_" + paw_names_[p], paw_lifts[p]});
+  }
   return out;
 }
 

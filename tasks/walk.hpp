@@ -36,6 +36,7 @@ class Walk : public Task {
 
  private:
   WalkRules rules_;
+  std::vector<std::string> paw_names_;  // by device index (empty for other devices)
   uint32_t ticks_ = 0;
   double height_sum_m_ = 0;
   double start_x_ = 0, start_y_ = 0, heading_ = 0;

@@ -332,6 +332,64 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
       load_experiment(testing::source_dir() / "experiments/aibo_stand_up.pbtxt", robots), aibo));
 }
 
+// lift_credit_cap: in the walk, an actuator IHU of a leg is credited with its paw's lifts up to
+// the cap (contact_below_joint finds the paw from the URDF), a sensor with its relay, and the
+// closeness needs no pose at weight 0
+TEST(ExperimentTest, TheWalksLiftCreditPaysEachLegsActuatorsForTheirPawsLifts) {
+  const auto robots = testing::source_dir() / "robots";
+  const RobotDescription aibo = load_robot(robots, "aibo_ers7");
+  EXPECT_EQ(aibo.devices[static_cast<std::size_t>(contact_below_joint(aibo, "lf_j1"))].name, "lf_paw");
+  EXPECT_EQ(aibo.devices[static_cast<std::size_t>(contact_below_joint(aibo, "rh_j3"))].name, "rh_paw");
+  EXPECT_EQ(contact_below_joint(aibo, "no_such_joint"), -1);
+  const schema::Experiment e =
+      load_experiment(testing::source_dir() / "experiments/aibo_walk_cmaes_per_ihu.pbtxt", robots);
+  ASSERT_TRUE(e.task().shaping().lift_credit_cap() > 0);
+  const FitnessShaping s = *fitness_shaping(e, aibo);
+  EXPECT_TRUE(s.joints.empty());
+  EpisodeResult r;
+  r.fitness = 0.01;
+  r.measurements = {{"lifts_lf_paw", 3}, {"lifts_rf_paw", 40}, {"relay_error_acc_x", 0.25},
+                    {"sensor_relay_error", 0.5}};
+  std::vector<double> credit(aibo.devices.size(), 0.0);
+  s.add_ihu_credit(r, credit);
+  const double w = e.task().shaping().ihu_credit_weight();
+  const double cap = e.task().shaping().lift_credit_cap();
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const std::string& name = aibo.devices[i].name;
+    double own = 0;  // a sensor without its relay error measured, an actuator of no leg
+    if (name.rfind("lf_j", 0) == 0 && aibo.devices[i].kind == DeviceKind::kActuator) own = 3 / cap;
+    if (name.rfind("rf_j", 0) == 0 && aibo.devices[i].kind == DeviceKind::kActuator) own = 1;  // capped
+    if (name == "acc_x") own = 0.75;
+    EXPECT_DOUBLE_EQ(credit[i], w * own) << name;
+  }
+  EXPECT_DOUBLE_EQ(s.fitness(r), e.task().shaping().fitness_weight() * 0.01 + e.task().shaping().relay_weight() * 0.5);
+  // survival: the share of the episode that ran before a rule broke
+  r.measurements.push_back({"time_s", 5.0});
+  EXPECT_DOUBLE_EQ(s.fitness(r), e.task().shaping().fitness_weight() * 0.01 + e.task().shaping().relay_weight() * 0.5 +
+                                     e.task().shaping().survival_weight() * 5.0 / 20.0);
+
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
+    schema::Experiment k = e;
+    set(k);
+    try {
+      validate_experiment(k, aibo, "x.pbtxt");
+    } catch (const InputError& err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->set_name("stand_up"); })
+                .find("task.shaping.lift_credit_cap: needs task walk"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(0); })
+                .find("task.shaping.lift_credit_cap: needs ihu_credit_weight > 0"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->mutable_shaping()->set_lift_credit_cap(-1); })
+                .find("task.shaping.lift_credit_cap"),
+            std::string::npos);
+}
+
 TEST(ExperimentTest, RuleSwitchesTurnTheWalkRulesOnInTheirOrder) {
   const auto robots = testing::source_dir() / "robots";
   const schema::Experiment e =

@@ -223,6 +223,36 @@ TEST(WalkTaskTest, ABrokenRuleZeroesTheFitnessAndEndsTheEpisodeOnlyWhenTheRuleIs
   }
 }
 
+// lifts_<paw>: each paw's own lifts, counted until the episode ends (the walk's per-IHU credit)
+TEST(WalkTaskTest, EveryPawsLiftsAreMeasuredUntilTheEpisodeEnds) {
+  // a crawl: lf, rh, rf, lh, then lf again; then rf, after lf with no back paw, breaks rule 4
+  std::vector<std::vector<double>> trace(12, pose(1, 1, 1, 1));
+  for (const auto& up : {pose(0, 1, 1, 1), pose(1, 1, 1, 0), pose(1, 0, 1, 1), pose(1, 1, 0, 1), pose(0, 1, 1, 1),
+                         pose(1, 1, 1, 1)}) {
+    trace.push_back(up);
+    trace.push_back(pose(1, 1, 1, 1));
+  }
+  trace.push_back(pose(1, 0, 1, 1));  // rf after lf with no back paw between: rule 4
+  trace.push_back(pose(1, 1, 1, 1));
+  trace.push_back(pose(0, 1, 1, 1));  // after the end: not counted
+  auto walk = make_task(kWalk, devices(), kAllWalkRules);
+  for (uint32_t t = 0; t < trace.size() && !walk->done(); ++t)
+    walk->on_tick(tick(t, 0.01 * t, 0.0, 0.14, 0.0, trace[t]));
+  const TaskOutcome out = walk->finish();
+  const auto measured = [&](const std::string& name) {
+    for (const auto& m : out.measurements)
+      if (m.name == name) return m.value;
+    return -1.0;
+  };
+  EXPECT_EQ(measured("broken_rule"), 4.0);
+  EXPECT_EQ(measured("lifts_lf_paw"), 2.0);
+  EXPECT_EQ(measured("lifts_rf_paw"), 2.0);  // the second is the one that broke rule 4
+  EXPECT_EQ(measured("lifts_lh_paw"), 1.0);
+  EXPECT_EQ(measured("lifts_rh_paw"), 1.0);
+  EXPECT_EQ(measured("front_lifts"), 4.0);
+  EXPECT_EQ(measured("hind_lifts"), 2.0);
+}
+
 TEST(WalkTaskTest, TheTaskJudgesPawsThroughItsContactDebounce) {
   // two paws up for one tick after the landing (10 ticks): rule 3 broken on the raw switches,
   // not on switches debounced over two ticks
