@@ -112,7 +112,9 @@ TEST(ChampionTest, AiboStandUpByPerIhuCmaesReproducesItsFitnessOnFourPaws) {
 // CMA-ES per IHU with the task's own fitness weighted 5 (experiments/
 // aibo_stand_up_cmaes_per_ihu_task5.pbtxt): each shipped seed's fitness bit for bit from lying.
 TEST(ChampionTest, AiboStandUpsOfTheTaskWeightedPerIhuCmaesStandOnFourPawsAboveTheBar) {
-  for (const char* file : {"robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed3.pbtxt"}) {
+  for (const char* file : {"robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed1.pbtxt",
+                           "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed2.pbtxt",
+                           "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed3.pbtxt"}) {
     SCOPED_TRACE(file);
     const LoadedChampion c = load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
     const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
