@@ -634,6 +634,10 @@ void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> cr
     double part = 0;
     if (!c.lift_measurement.empty()) {
       part = std::fmin(r.measurement(c.lift_measurement, 0), c.lift_cap) / c.lift_cap;
+      const double culprit = r.measurement("broken_device", -1);
+      for (const int d : c.blame_devices) {
+        if (culprit == d) part -= 1;
+      }
     } else if (c.joint >= 0) {
       const double term = joint_term(r, joints[static_cast<std::size_t>(c.joint)]);
       part = std::isnan(term) ? 0.0 : term;
@@ -693,6 +697,11 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         if (paw >= 0) {
           credit.lift_measurement = "lifts_" + robot.devices[static_cast<std::size_t>(paw)].name;
           credit.lift_cap = c.lift_credit_cap();
+          credit.blame_devices.push_back(paw);
+          for (std::size_t k = 0; k < robot.devices.size(); ++k) {
+            const schema::Device& s = robot.spec.device(static_cast<int>(k));
+            if (s.type() == schema::Device::JOINT_ANGLE && s.joint() == joint) credit.blame_devices.push_back(static_cast<int>(k));
+          }
         }
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {
           if (!joint.empty() && joint_names[k] == joint) credit.joint = static_cast<int>(k);

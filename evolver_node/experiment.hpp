@@ -101,6 +101,9 @@ struct FitnessShaping {
     std::string relay_measurement;  // relay_error_<sensor>
     std::string lift_measurement;   // lifts_<paw> (lift_credit_cap), counted up to lift_cap
     double lift_cap = 0;
+    // the walk's blame: -1 when the rule that ended the episode was broken by one of these
+    // devices (its joint's angle sensor, its leg's paw: the result's broken_device)
+    std::vector<int> blame_devices;
   };
   double fitness_weight = 1;  // x the task's fitness
   double survival_weight = 0;  // x time_s / episode_s

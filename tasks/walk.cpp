@@ -73,10 +73,12 @@ TaskOutcome Walk::finish() {
   double front_lifts = 0, hind_lifts = 0;
   std::vector<double> paw_lifts(paw_names_.size(), 0.0);
   const WalkRuleSpec& spec = rules_.spec();
-  for (int p : rules_.lifts()) {
+  for (std::size_t k = 0; k < rules_.lifts().size(); ++k) {
+    const int p = rules_.lifts()[k];
     const bool front = std::find(spec.front_paws.begin(), spec.front_paws.end(), p) != spec.front_paws.end();
     (front ? front_lifts : hind_lifts) += 1;
-    paw_lifts[static_cast<std::size_t>(p)] += 1;
+    // a paw's own lifts count once the robot has landed (a bounce on landing is no step)
+    if (rules_.lift_ticks()[k] >= spec.settle_ticks) paw_lifts[static_cast<std::size_t>(p)] += 1;
   }
   out.measurements = {
       {"walk_height_m", height},
@@ -84,10 +86,12 @@ TaskOutcome Walk::finish() {
       {"rules_on", static_cast<double>(rules_.enabled())},
       {"broken_rule", broken ? static_cast<double>(broken->rule) : 0.0},
       {"broken_tick", broken ? static_cast<double>(broken->tick) : -1.0},
+      {"broken_device", broken ? static_cast<double>(broken->device) : -1.0},
       {"front_lifts", front_lifts},
       {"hind_lifts", hind_lifts},
   };
-  // every paw's own lifts before the episode ended (lifts_<paw>: per-IHU credit for the walk)
+  // every paw's own lifts after the landing and before the episode ended (lifts_<paw>: the
+  // walk's per-IHU credit)
   for (std::size_t p = 0; p < paw_names_.size(); ++p) {
     if (!paw_names_[p].empty()) out.measurements.push_back({"lifts_" + paw_names_[p], paw_lifts[p]});
   }

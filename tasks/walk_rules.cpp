@@ -27,8 +27,8 @@ bool WalkRules::is_front(int device) const {
   return std::find(spec_.front_paws.begin(), spec_.front_paws.end(), device) != spec_.front_paws.end();
 }
 
-void WalkRules::fail(int rule, uint32_t tick, const std::string& reason) {
-  if (!broken_) broken_ = RuleBreak{rule, tick, "tick " + std::to_string(tick) + ": " + reason};
+void WalkRules::fail(int rule, uint32_t tick, const std::string& reason, int device) {
+  if (!broken_) broken_ = RuleBreak{rule, tick, "tick " + std::to_string(tick) + ": " + reason, device};
 }
 
 void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
@@ -40,7 +40,7 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
         std::ostringstream s;
         s << names_[static_cast<std::size_t>(j)] << " at " << std::fixed << std::setprecision(4) << a
           << " rad, outside " << range_text(lo, hi);
-        fail(rule, tick, s.str());
+        fail(rule, tick, s.str(), j);
         return;
       }
     }
@@ -73,7 +73,11 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
     int n = 0;
     for (int p : paws_) n += paw_down_[static_cast<std::size_t>(p)];
     if (n < spec_.min_paws_down) {
-      fail(3, tick, std::to_string(n) + " paws down, fewer than " + std::to_string(spec_.min_paws_down));
+      // the blame: the paw that lifted last (this tick's first lift, else the earliest up)
+      int culprit = lifted.empty() ? -1 : lifted.front();
+      for (std::size_t k = 0; k < paws_.size() && culprit < 0; ++k)
+        if (!paw_down_[static_cast<std::size_t>(paws_[k])]) culprit = paws_[k];
+      fail(3, tick, std::to_string(n) + " paws down, fewer than " + std::to_string(spec_.min_paws_down), culprit);
     }
   }
 
@@ -81,6 +85,7 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   // follows them
   for (int p : lifted) {
     lifts_.push_back(p);
+    lift_ticks_.push_back(tick);
     if (!is_front(p)) {
       waiting_front_ = -1;
       continue;
@@ -89,7 +94,8 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
       fail(4, tick,
            names_[static_cast<std::size_t>(p)] + " lifted after " +
                names_[static_cast<std::size_t>(waiting_front_)] +
-               " with no back paw lifting in between");
+               " with no back paw lifting in between",
+           p);
     }
     waiting_front_ = p;
   }

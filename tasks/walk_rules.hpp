@@ -42,6 +42,9 @@ struct RuleBreak {
   int rule = 0;          // 1..4
   uint32_t tick = 0;
   std::string reason;    // e.g. "tick 41: lf_j1_angle at 0.2705 rad, outside (-0.698, 0.261)"
+  // the device that broke it: the joint-angle sensor out of its range (rules 1, 2), the paw
+  // whose lift left too few down (3) or the front paw that lifted out of turn (4)
+  int device = -1;
 };
 
 class WalkRules {
@@ -57,10 +60,11 @@ class WalkRules {
   const WalkRuleSpec& spec() const { return spec_; }
   // Lifts seen so far, in order, as device indices (the gait's lift sequence).
   const std::vector<int>& lifts() const { return lifts_; }
+  const std::vector<uint32_t>& lift_ticks() const { return lift_ticks_; }  // of each of lifts()
 
  private:
   bool on(int rule) const { return (enabled_ >> (rule - 1)) & 1u; }
-  void fail(int rule, uint32_t tick, const std::string& reason);
+  void fail(int rule, uint32_t tick, const std::string& reason, int device);
   bool is_front(int device) const;
 
   WalkRuleSpec spec_;
@@ -73,6 +77,7 @@ class WalkRules {
   std::vector<int> disagree_;
   std::vector<int> paws_;  // front paws, then back paws (front lifts count first)
   std::vector<int> lifts_;
+  std::vector<uint32_t> lift_ticks_;
   int waiting_front_ = -1;           // a front paw that lifted, waiting for a back lift
 };
 

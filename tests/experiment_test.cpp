@@ -363,6 +363,20 @@ TEST(ExperimentTest, TheWalksLiftCreditPaysEachLegsActuatorsForTheirPawsLifts) {
     EXPECT_DOUBLE_EQ(credit[i], w * own) << name;
   }
   EXPECT_DOUBLE_EQ(s.fitness(r), e.task().shaping().fitness_weight() * 0.01 + e.task().shaping().relay_weight() * 0.5);
+  // the blame: the rule was broken by rf_j3's angle (rule 2): rf_j3's actuator loses 1, no other
+  r.measurements.push_back({"broken_device", static_cast<double>(aibo.device_index("rf_j3_angle"))});
+  std::vector<double> blamed(aibo.devices.size(), 0.0);
+  s.add_ihu_credit(r, blamed);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i)
+    EXPECT_DOUBLE_EQ(blamed[i], credit[i] - (aibo.devices[i].name == "rf_j3" ? w : 0.0)) << aibo.devices[i].name;
+  r.measurements.back().value = static_cast<double>(aibo.device_index("lh_paw"));  // rule 3 or 4: the leg
+  std::fill(blamed.begin(), blamed.end(), 0.0);
+  s.add_ihu_credit(r, blamed);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const bool leg = aibo.devices[i].kind == DeviceKind::kActuator && aibo.devices[i].name.rfind("lh_j", 0) == 0;
+    EXPECT_DOUBLE_EQ(blamed[i], credit[i] - (leg ? w : 0.0)) << aibo.devices[i].name;
+  }
+  r.measurements.pop_back();
   // survival: the share of the episode that ran before a rule broke
   r.measurements.push_back({"time_s", 5.0});
   EXPECT_DOUBLE_EQ(s.fitness(r), e.task().shaping().fitness_weight() * 0.01 + e.task().shaping().relay_weight() * 0.5 +

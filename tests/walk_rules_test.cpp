@@ -245,6 +245,7 @@ TEST(WalkTaskTest, EveryPawsLiftsAreMeasuredUntilTheEpisodeEnds) {
     return -1.0;
   };
   EXPECT_EQ(measured("broken_rule"), 4.0);
+  EXPECT_EQ(measured("broken_device"), 3.0);  // rf_paw, out of turn
   EXPECT_EQ(measured("lifts_lf_paw"), 2.0);
   EXPECT_EQ(measured("lifts_rf_paw"), 2.0);  // the second is the one that broke rule 4
   EXPECT_EQ(measured("lifts_lh_paw"), 1.0);
