@@ -29,11 +29,14 @@ int main(int argc, char** argv) {
   e->add_option("--run-dir", evolve.run_dir, "output directory");
   e->add_option("--resume", evolve.resume, "continue RUN_DIR from its checkpoint");
   e->add_option("--checkpoint", evolve.checkpoint, "with --resume: this checkpoint file (default RUN_DIR/checkpoint.pb)");
-  e->add_flag("--inprocess", evolve.inprocess, "compose the society in this process (no DDS)");
-  e->add_option("--workers", evolve.workers, "in-process: societies on this many threads");
-  e->add_option("--societies", evolve.societies, "DDS societies to wait for")->check(CLI::Range(1, 100000));
-  e->add_option("--domain", evolve.domain, "DDS domain id");
-  e->add_option("--pool", evolve.pool, "DDS: use the societies of this pool (default: $IHU_POOL or 'default')");
+  auto* e_inprocess = e->add_flag("--inprocess", evolve.inprocess, "compose the society in this process (no DDS)");
+  auto* e_workers = e->add_option("--workers", evolve.workers, "in-process: societies on this many threads");
+  // a DDS flag beside --inprocess, or an in-process one without it, would be ignored: refused
+  e_workers->needs(e_inprocess);
+  e->add_option("--societies", evolve.societies, "DDS societies to wait for")->check(CLI::Range(1, 100000))->excludes(e_inprocess);
+  e->add_option("--domain", evolve.domain, "DDS domain id")->excludes(e_inprocess);
+  e->add_option("--pool", evolve.pool, "DDS: use the societies of this pool (default: $IHU_POOL or 'default')")
+      ->excludes(e_inprocess);
   e->add_option("--seed", evolve.seed, "override the config's seed")->check(ihu::kNonNegativeInteger);
   e->add_option("--generations", evolve.generations, "override the config's generation count");
 
@@ -42,11 +45,11 @@ int main(int argc, char** argv) {
   evaluate.pool = ihu::dds::default_pool();
   auto* v = cli.add_subcommand("evaluate", "run one episode of a champion; prints one JSON line");
   v->add_option("--champion", evaluate.champion, "champion file")->required();
-  v->add_flag("--inprocess", evaluate.inprocess, "compose the society in this process (no DDS)");
-  v->add_option("--wiring", evaluate.wiring, "in-process wiring: mesh or relay");
+  auto* v_inprocess = v->add_flag("--inprocess", evaluate.inprocess, "compose the society in this process (no DDS)");
+  v->add_option("--wiring", evaluate.wiring, "in-process wiring: mesh or relay")->needs(v_inprocess);
   v->add_option("--engine", evaluate.engine, "in-process engine: bullet or mujoco (default: the experiment's)");
-  v->add_option("--domain", evaluate.domain, "DDS domain id");
-  v->add_option("--pool", evaluate.pool, "DDS: use a society of this pool");
+  v->add_option("--domain", evaluate.domain, "DDS domain id")->excludes(v_inprocess);
+  v->add_option("--pool", evaluate.pool, "DDS: use a society of this pool")->excludes(v_inprocess);
   v->add_option("--seed", evaluate.seed, "episode seed")->check(ihu::kNonNegativeInteger);
   v->add_option("--start", evaluate.start, "start x,y,yaw (m, m, rad)");
   v->add_option("--pose", evaluate.pose, "named start pose of the robot");

@@ -297,6 +297,31 @@ TEST(BadInputTest, PoleBenchRefusesAnOddSubpopulationAndAnExportDirItCannotMake)
 namespace ihu {
 namespace {
 
+// Conflicting flags (issue 19, item 3): a DDS flag beside --inprocess, or an in-process flag
+// without it, would be ignored; each is refused with one line before anything runs.
+TEST(BadInputTest, ConflictingFlagsAreRefused) {
+  ScratchDir dir("ihu_conflicts");
+  const auto config = testing::write_tiny_experiment(dir / "tiny.pbtxt", 2, 4, 1, 0.5);
+  const std::string champion = (testing::source_dir() / "robots/two_wheeled/champions/avoid_seed2.pbtxt").string();
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"evolve", "--inprocess", "--societies", "2"}, {"--societies", "--inprocess"}},
+      {{"evolve", "--inprocess", "--domain", "3"}, {"--domain", "--inprocess"}},
+      {{"evolve", "--inprocess", "--pool", "p"}, {"--pool", "--inprocess"}},
+      {{"evolve", "--workers", "2"}, {"--workers", "--inprocess"}},
+      {{"evaluate", "--champion", champion, "--wiring", "mesh"}, {"--wiring", "--inprocess"}},
+      {{"evaluate", "--champion", champion, "--inprocess", "--pool", "p"}, {"--pool", "--inprocess"}},
+  };
+  for (const auto& [args, words] : cases) {
+    std::vector<std::string> argv = args;
+    if (args.front() == "evolve") {
+      argv.insert(argv.end(), {std::string("--config"), config.string(), std::string("--run-dir"), (dir / "run").string()});
+    }
+    const Outcome o = run("evolver_node", argv);
+    expect_one_clear_line(o, words);
+    EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  }
+}
+
 // Nothing half-written (issue 19, item 2): a refused evolve writes nothing, a refused resume
 // leaves its run as it was, and evaluate finds an output it cannot write before the episode.
 TEST(BadInputTest, RefusedRunsAndResumesWriteNothing) {

@@ -60,9 +60,11 @@ Episode evaluate(const std::filesystem::path& champion, const ScratchDir& dir, c
                  const std::vector<std::string>& extra, int domain) {
   const auto csv = dir / (name + ".csv");
   std::vector<std::string> argv = {(testing::bin_dir() / "evolver_node").string(), "evaluate",
-                                   "--champion", champion.string(), "--domain",
-                                   std::to_string(domain), "--trajectory-csv", csv.string()};
+                                   "--champion", champion.string(), "--trajectory-csv", csv.string()};
   argv.insert(argv.end(), extra.begin(), extra.end());
+  // the domain is a DDS flag: refused beside --inprocess
+  if (std::find(extra.begin(), extra.end(), "--inprocess") == extra.end())
+    argv.insert(argv.end(), {"--domain", std::to_string(domain)});
   const auto gait = dir / (name + "_gait.csv");
   const bool record = std::find(extra.begin(), extra.end(), "--rules") != extra.end();
   if (record) argv.insert(argv.end(), {"--gait-csv", gait.string()});
