@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   // before any thread: Ctrl-C / TERM stop the work where it can stop (between episodes),
   // unwinding everything (DDS participants, files); a run resumes from its last checkpoint
   const ihu::StopOnSignal stop;
+  ihu::stop_with_launcher();
   CLI::App cli{"Evolver of IHU societies (ESP)"};
   ihu::add_version_flag(cli);
   cli.require_subcommand(1);

@@ -14,6 +14,7 @@
 
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
+  ihu::stop_with_launcher();
   CLI::App cli{"One IHU of a society: a network for one device, over Fast DDS"};
   ihu::add_version_flag(cli);
   ihu::IhuOptions options;

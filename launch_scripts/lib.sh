@@ -37,10 +37,12 @@ ihu_need_binaries() {
 }
 
 # ihu_spawn LOGFILE CMD...: starts CMD in the background, logging to LOGFILE.
+# The child learns its launcher's pid (IHU_PARENT_PID), and a binary of the project stops when
+# the launcher dies, however it dies (society/shutdown_signal.hpp, stop_with_launcher).
 ihu_spawn() {
   local log=$1
   shift
-  "$@" >"$log" 2>&1 &
+  IHU_PARENT_PID=$$ "$@" >"$log" 2>&1 &
   IHU_CHILDREN+=($!)
 }
 
@@ -95,7 +97,7 @@ ihu_supervise() {
     # would leave them writing into a segment nobody reads. It is cleaned at the end.
     printf '\n=== %s supervisor: pid %s ended (%s); restarting ===\n' "$(date +%H:%M:%S)" "$pid" \
       "$(ihu_describe_status "$status")" >>"${IHU_SLOT_LOG[$slot]}"
-    eval "${IHU_SLOT_CMD[$slot]}" '>>"${IHU_SLOT_LOG[$slot]}" 2>&1 &'
+    IHU_PARENT_PID=$$ eval "${IHU_SLOT_CMD[$slot]}" '>>"${IHU_SLOT_LOG[$slot]}" 2>&1 &'
     IHU_SLOT_PID[$slot]=$!
     IHU_SLOT_START[$slot]=$SECONDS
     for i in "${!IHU_CHILDREN[@]}"; do

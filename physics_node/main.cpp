@@ -18,6 +18,7 @@
 
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
+  ihu::stop_with_launcher();
   CLI::App cli{"Physics bridge of one IHU society (Bullet or MuJoCo), over Fast DDS"};
   ihu::add_version_flag(cli);
   std::string robot_name;

@@ -17,6 +17,7 @@
 
 int main(int argc, char** argv) {
   ihu::ShutdownSignal shutdown;
+  ihu::stop_with_launcher();
   CLI::App cli{"Servo-bus bridge of one IHU society (DYNAMIXEL Protocol 2.0), over Fast DDS"};
   ihu::add_version_flag(cli);
   std::string robot_name, bus_file, port, host, wiring = "relay";

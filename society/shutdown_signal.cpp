@@ -1,6 +1,10 @@
 #include "society/shutdown_signal.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 
 namespace ihu {
@@ -61,6 +65,14 @@ StopOnSignal::StopOnSignal() {
 StopOnSignal::~StopOnSignal() {
   done_.store(true);
   if (watcher_.joinable()) watcher_.join();
+}
+
+void stop_with_launcher() {
+  const char* parent = std::getenv("IHU_PARENT_PID");
+  if (parent == nullptr || *parent == '\0') return;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // the launcher may have died before the request: then the parent is someone else now
+  if (::getppid() != static_cast<pid_t>(std::atol(parent))) ::kill(::getpid(), SIGTERM);
 }
 
 }  // namespace ihu

@@ -50,6 +50,14 @@ class Stopped : public std::runtime_error {
   Stopped() : std::runtime_error("stopped by a signal") {}
 };
 
+// A launcher's child stops with its launcher (issue 19, item 4): launch_scripts/lib.sh starts
+// every process with IHU_PARENT_PID=<the launcher's pid>, and the child asks the kernel for a
+// SIGTERM when its parent dies (PR_SET_PDEATHSIG), even by SIGKILL, so it stops in order (its
+// ShutdownSignal or StopOnSignal) instead of evolving on as an orphan. A parent already gone
+// when this is called gets the SIGTERM at once. Call it right after the ShutdownSignal or
+// StopOnSignal; without IHU_PARENT_PID (a process started by hand) it does nothing.
+void stop_with_launcher();
+
 // The exit code of a program stopped by signal `number`: 128 + number, as shells report it.
 inline int stopped_exit_code(int number) { return 128 + number; }
 

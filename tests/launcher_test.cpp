@@ -66,6 +66,52 @@ TEST(LauncherTest, SocietyStartsEveryDeviceAndStopsThemByPid) {
   for (pid_t p : pids) EXPECT_NE(::kill(p, 0), 0) << "child " << p << " still runs";
 }
 
+// Every process of the project that a launcher started (IHU_PARENT_PID in its environment).
+std::vector<pid_t> children_of_launcher(pid_t launcher) {
+  std::vector<pid_t> found;
+  const std::string want = "IHU_PARENT_PID=" + std::to_string(launcher);
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string env = testing::read_text(e.path() / "environ");
+    for (std::size_t at = 0; at < env.size(); at = env.find('\0', at) + 1) {
+      if (env.compare(at, want.size() + 1, want + '\0') == 0 ||
+          (env.compare(at, want.size(), want) == 0 && at + want.size() == env.size()))
+        found.push_back(static_cast<pid_t>(std::stol(name)));
+      if (env.find('\0', at) == std::string::npos) break;
+    }
+  }
+  return found;
+}
+
+// issue 19, item 4: SIGKILL of evolve.sh (which cannot clean up) leaves no process evolving
+// on: every child stops in order when its launcher dies (stop_with_launcher).
+TEST(LauncherTest, KillingEvolveShStopsEveryProcessItStarted) {
+  ScratchDir dir("ihu_evolve_killed");
+  testing::write_tiny_experiment(dir / "long.pbtxt", 200, 4, 2, 2.0);
+  testing::Child evolve({script("evolve.sh"), "--config", (dir / "long.pbtxt").string(), "--societies", "1",
+                         "--domain", std::to_string(testing::private_domain()), "--run-dir", (dir / "run").string()},
+                        dir / "evolve.log");
+  // under way: the first generation done
+  bool evolving = false;
+  for (int i = 0; i < 600 && !evolving; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    evolving = std::filesystem::exists(dir / "run/generations.csv");
+  }
+  ASSERT_TRUE(evolving) << testing::read_text(dir / "evolve.log");
+  const std::vector<pid_t> children = children_of_launcher(evolve.pid());
+  ASSERT_EQ(children.size(), 6u) << "the bridge, 4 IHUs and the evolver";
+  ::kill(evolve.pid(), SIGKILL);
+  evolve.wait(std::chrono::milliseconds(5000));
+  std::vector<pid_t> alive = children;
+  for (int i = 0; i < 200 && !alive.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::erase_if(alive, [](pid_t p) { return ::kill(p, 0) != 0; });
+  }
+  EXPECT_TRUE(alive.empty()) << alive.size() << " of " << children.size() << " children still run";
+  for (pid_t p : alive) ::kill(p, SIGKILL);
+}
+
 TEST(LauncherTest, EvolveOverDdsGivesTheInProcessChampion) {
   ScratchDir dir("ihu_evolve");
   const auto config = tiny_config(dir);
