@@ -48,6 +48,15 @@ target_link_libraries(ihu_mujoco_engine INTERFACE ${MUJOCO_LIBRARY})
 target_include_directories(ihu_mujoco_engine SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
+# Fuzzing and sanitizers (bench/fuzz.sh: clang): every target instrumented for libFuzzer, with
+# AddressSanitizer and UndefinedBehaviorSanitizer; fuzz/ then builds one libFuzzer program per
+# fuzz target.
+option(IHU_FUZZ "build fuzz/'s libFuzzer programs, everything under ASan and UBSan (clang)" OFF)
+if(IHU_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(CTest)
 
 add_subdirectory(idl)
@@ -64,6 +73,7 @@ add_subdirectory(ihu_node)
 add_subdirectory(evolver_node)
 add_subdirectory(bench)
 add_subdirectory(viewer)
+add_subdirectory(fuzz)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

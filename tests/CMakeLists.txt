@@ -56,3 +56,14 @@ ihu_add_test(recording_test SOURCES recording_test.cpp LIBS ihu::society TIMEOUT
 ihu_add_test(viewer_test SOURCES viewer_test.cpp LIBS ihu::society TIMEOUT 600)
 # ROS 2 naming: a plain Fast DDS subscriber with ROS 2's names hears a society (physics_node --ros2).
 ihu_add_test(ros2_naming_test SOURCES ros2_naming_test.cpp LIBS ihu::society ihu::ros2_types TIMEOUT 300)
+# Fuzz targets, replayed: each one's seed corpus (fuzz/corpus/) and a fixed set of mutations.
+foreach(target robot experiment champion checkpoint dds)
+  set(mutations 10000)
+  if(target STREQUAL "dds")
+    set(mutations 200000)
+  endif()
+  add_test(NAME FuzzTest.${target}
+           COMMAND ${PROJECT_BINARY_DIR}/bin/fuzz_replay --target ${target}
+                   --corpus ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target} --mutations ${mutations} --seed 1)
+  set_tests_properties(FuzzTest.${target} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,175 @@
+#include "fuzz/fuzz_targets.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "dds/translate.hpp"
+#include "evolver_node/champion.hpp"
+#include "evolver_node/checkpoint.hpp"
+#include "evolver_node/experiment.hpp"
+#include "society/robot_description.hpp"
+#include "societyPubSubTypes.h"
+
+namespace ihu::fuzz {
+namespace {
+
+// one scratch folder per process, for the loaders that read files
+const std::filesystem::path& scratch() {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / ("ihu_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d / "robots/fuzzed");
+    return d;
+  }();
+  return dir;
+}
+
+void write(const std::filesystem::path& file, std::string_view bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::filesystem::path source_robots() { return std::filesystem::path(IHU_SOURCE_DIR) / "robots"; }
+
+void robot(std::string_view in) {
+  const std::string_view mark = "\n%%URDF%%\n";
+  const std::size_t at = in.find(mark);
+  const std::string_view spec = in.substr(0, at);
+  const std::string_view urdf = at == std::string_view::npos ? std::string_view() : in.substr(at + mark.size());
+  write(scratch() / "robots/fuzzed/robot.pbtxt", spec);
+  write(scratch() / "robots/fuzzed/robot.urdf", urdf);
+  const RobotDescription r = load_robot(scratch() / "robots", "fuzzed");
+  for (std::size_t i = 0; i < r.devices.size(); ++i) {
+    (void)max_target_step(r, i);
+    const std::string& joint = r.spec.device(static_cast<int>(i)).joint();
+    if (!joint.empty()) (void)contact_below_joint(r, joint);
+  }
+}
+
+void experiment(std::string_view in) {
+  write(scratch() / "experiment.pbtxt", in);
+  const schema::Experiment e = evolver::load_experiment(scratch() / "experiment.pbtxt", source_robots());
+  (void)e;
+}
+
+void champion(std::string_view in) {
+  write(scratch() / "champion.pbtxt", in);
+  const evolver::LoadedChampion c = evolver::load_champion(scratch() / "champion.pbtxt", source_robots());
+  (void)c;
+}
+
+void checkpoint(std::string_view in) {
+  write(scratch() / "checkpoint.pb", in);
+  const schema::Checkpoint c = evolver::read_checkpoint(scratch() / "checkpoint.pb");
+  (void)c;
+}
+
+template <class Wire, class PubSub>
+void decode(std::string_view in) {
+  PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(in.size()));
+  std::copy(in.begin(), in.end(), payload.data);
+  payload.length = static_cast<uint32_t>(in.size());
+  Wire sample;
+  if (!type.deserialize(&payload, &sample)) throw std::invalid_argument("not a sample");
+  const auto message = dds::from_dds(sample);
+  (void)message;
+}
+
+void dds_sample(std::string_view in) {
+  if (in.empty()) return;
+  const std::string_view body = in.substr(1);
+  switch (static_cast<uint8_t>(in[0]) % 8) {
+    case 0: decode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(body); break;
+    case 1: decode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(body); break;
+    case 2: decode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(body); break;
+    case 3: decode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(body); break;
+    case 4: decode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(body); break;
+    case 5: decode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(body); break;
+    case 6: decode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(body); break;
+    default: decode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(body); break;
+  }
+}
+
+template <class Wire, class PubSub>
+std::string encode(uint8_t topic, const Wire& sample) {
+  PubSub type;
+  Wire copy = sample;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
+  type.serialize(&copy, &payload);
+  std::string out(1, static_cast<char>(topic));
+  out.append(reinterpret_cast<const char*>(payload.data), payload.length);
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& target_names() {
+  static const std::vector<std::string> names = {"robot", "experiment", "champion", "checkpoint", "dds"};
+  return names;
+}
+
+int run_target(std::string_view target, const uint8_t* data, std::size_t size) {
+  const std::string_view in(reinterpret_cast<const char*>(data), size);
+  try {
+    if (target == "robot") robot(in);
+    else if (target == "experiment") experiment(in);
+    else if (target == "champion") champion(in);
+    else if (target == "checkpoint") checkpoint(in);
+    else if (target == "dds") dds_sample(in);
+    else throw std::logic_error("unknown fuzz target");
+  } catch (const std::logic_error& e) {
+    if (std::string_view(e.what()) == "unknown fuzz target")
+      throw std::invalid_argument("no fuzz target '" + std::string(target) + "'");
+    return 1;
+  } catch (const std::exception&) {
+    return 1;  // refused: what the binaries report as one line
+  }
+  return 0;
+}
+
+std::vector<std::string> dds_seed_inputs() {
+  Manifest manifest;
+  manifest.robot = "aibo_ers7";
+  manifest.host = "fuzz";
+  manifest.devices.push_back({"lf_j1", DeviceKind::kActuator, 2, -1.0, 1.0, 0.0, 0.05, 0});
+  SensorFrame frame;
+  frame.tick = 3;
+  frame.sensors = {0.1, 0.2, 0.3};
+  frame.outputs = {0.5, 0.25};
+  IhuOutput output;
+  output.device = 2;
+  output.value = 0.75;
+  ChromosomePush push;
+  push.device = 1;
+  push.hidden = 2;
+  push.weights = {0.1, -0.2, 0.3, 0.4};
+  IhuReady ready;
+  ready.evaluation = 9;
+  EpisodeStart start;
+  start.task = "walk";
+  start.ticks = 625;
+  start.pose = "stand";
+  EpisodeResult result;
+  result.ticks = 156;
+  result.fitness = 0.5;
+  result.measurements = {{"final_height_m", 0.14}};
+  result.trajectory = {0, 0, 0.1, 0};
+  EmergencyStop stop;
+  stop.source = "fuzz";
+  stop.reason = "seed";
+  return {encode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(0, dds::to_dds(manifest)),
+          encode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(1, dds::to_dds(frame)),
+          encode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(2, dds::to_dds(output)),
+          encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(3, dds::to_dds(push)),
+          encode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(4, dds::to_dds(ready)),
+          encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(5, dds::to_dds(start)),
+          encode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(6, dds::to_dds(result)),
+          encode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(7, dds::to_dds(stop))};
+}
+
+}  // namespace ihu::fuzz
