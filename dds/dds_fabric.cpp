@@ -386,6 +386,8 @@ DdsFabric::~DdsFabric() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
 
+const std::string& DdsFabric::participant_profile() const { return impl_->participant_profile; }
+
 std::unique_ptr<Endpoint> DdsFabric::open(const EndpointSpec& spec, Receiver receiver) {
   return std::make_unique<DdsEndpoint>(*impl_, spec, std::move(receiver));
 }

@@ -39,6 +39,8 @@ class DdsFabric : public Fabric {
   explicit DdsFabric(const DdsOptions& options);
   ~DdsFabric() override;
   std::unique_ptr<Endpoint> open(const EndpointSpec& spec, Receiver receiver) override;
+  // The participant profile of the loaded XML file this fabric was made with (its transports).
+  const std::string& participant_profile() const;
   bool spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) override;
   // Up to a point in time, for real-time pacing (BridgeDriver::next_wakeup).
   bool spin_until(const std::function<bool()>& done, std::chrono::steady_clock::time_point deadline);

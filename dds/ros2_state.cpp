@@ -33,7 +33,7 @@ struct Ros2StatePublisher::Impl {
   }
 };
 
-Ros2StatePublisher::Ros2StatePublisher(int domain, const RobotDescription& robot)
+Ros2StatePublisher::Ros2StatePublisher(const DdsFabric& fabric, int domain, const RobotDescription& robot)
     : impl_(std::make_unique<Impl>()) {
   for (std::size_t i = 0; i < robot.devices.size(); ++i) {
     const schema::Device& d = robot.spec.device(static_cast<int>(i));
@@ -41,13 +41,15 @@ Ros2StatePublisher::Ros2StatePublisher(int domain, const RobotDescription& robot
     impl_->joint_names.push_back(d.joint());
     impl_->joint_devices.push_back(i);
   }
-  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(fabric.participant_profile(), qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("--ros2: no participant profile '" + fabric.participant_profile() + "'");
   qos.name("ihu_bridge_" + robot.name);
   // what rmw_fastrtps puts there: ROS 2 tools read the participant as a ROS 2 context
   const std::string enclave = "enclave=/;";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
-  impl_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(domain), qos);
+  impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
   if (impl_->participant == nullptr)
     throw std::runtime_error("--ros2: cannot create a DDS participant on domain " + std::to_string(domain));
   fdds::TypeSupport joint_type(new sensor_msgs::msg::JointStatePubSubType());

@@ -9,13 +9,16 @@
 // for a simulation: a ROS 2 node reading it should run on that clock). ROS 2's names throughout: the
 // "rt/" topic prefix, the types' DDS names from fastddsgen -typeros2
 // (sensor_msgs::msg::dds_::JointState_), no partition, and ROS 2's default QoS (reliable,
-// volatile, keep last 10). The participant is its own, in the society's domain, with ROS 2's
-// "enclave=/;" user data; the society's topics (idl/society.idl) are unchanged.
+// volatile, keep last 10). The participant is its own, in the society's domain and on the
+// society's transports (its fabric's participant profile: loopback and shared memory, or the
+// LAN's), with ROS 2's "enclave=/;" user data; the society's topics (idl/society.idl) are
+// unchanged.
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "dds/dds_fabric.hpp"
 #include "society/bridge.hpp"
 #include "society/robot_description.hpp"
 
@@ -26,8 +29,9 @@ inline constexpr const char* kRos2TrunkPoseTopic = "rt/trunk_pose";
 
 class Ros2StatePublisher {
  public:
-  // Throws std::runtime_error if the participant or a writer cannot be made.
-  Ros2StatePublisher(int domain, const RobotDescription& robot);
+  // `fabric`: the society's, whose XML profiles are loaded. Throws std::runtime_error if the
+  // participant or a writer cannot be made.
+  Ros2StatePublisher(const DdsFabric& fabric, int domain, const RobotDescription& robot);
   ~Ros2StatePublisher();
   Ros2StatePublisher(const Ros2StatePublisher&) = delete;
   Ros2StatePublisher& operator=(const Ros2StatePublisher&) = delete;

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     if (real_time) driver.set_real_time(deadline_fraction);
     std::unique_ptr<ihu::dds::Ros2StatePublisher> ros2_state;
     if (ros2) {
-      ros2_state = std::make_unique<ihu::dds::Ros2StatePublisher>(domain, robot);
+      ros2_state = std::make_unique<ihu::dds::Ros2StatePublisher>(fabric, domain, robot);
       driver.set_tick_observer([&ros2_state](const ihu::TickRecord& r, const std::vector<double>&) {
         ros2_state->publish(r);
       });

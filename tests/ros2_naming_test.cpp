@@ -58,9 +58,14 @@ TEST(Ros2NamingTest, APlainSubscriberWithRos2NamesHearsTheSocietysJointStatesAnd
   testing::ScratchDir dir("ihu_ros2");
   const int domain = testing::private_domain();
 
-  // the subscriber: nothing of the society's own code, only ROS 2's names
+  // the subscriber: nothing of the society's own code, only ROS 2's names; on the society's
+  // transports (loopback and shared memory: the test's traffic stays on this machine)
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* participant = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT);
+  ASSERT_EQ(factory->load_XML_profiles_file((testing::source_dir() / "dds/ihu_profiles.xml").string()),
+            ReturnCode_t::RETCODE_OK);
+  fdds::DomainParticipantQos qos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("ihu_participant", qos), ReturnCode_t::RETCODE_OK);
+  fdds::DomainParticipant* participant = factory->create_participant(domain, qos);
   ASSERT_NE(participant, nullptr);
   fdds::TypeSupport joint_type(new sensor_msgs::msg::JointStatePubSubType());
   fdds::TypeSupport pose_type(new geometry_msgs::msg::PoseStampedPubSubType());
