@@ -57,6 +57,13 @@ if(IHU_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Sanitizer builds (bench/sanitizers.sh): e.g. -DIHU_SANITIZE=address,undefined or thread.
+set(IHU_SANITIZE "" CACHE STRING "build everything with -fsanitize=THIS (address,undefined; thread)")
+if(IHU_SANITIZE)
+  add_compile_options(-fsanitize=${IHU_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${IHU_SANITIZE})
+endif()
+
 include(CTest)
 
 add_subdirectory(idl)

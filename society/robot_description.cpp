@@ -25,10 +25,31 @@ std::string num(double v) {
   return s.str();
 }
 
+void check_tree_links(const std::string& file, const urdf::ModelInterface& urdf);
+
+// A model whose links form a cycle holds itself: each link owns its children (shared_ptr), so
+// the cycle would outlive the model (LeakSanitizer: 1,680 bytes in 25 allocations for the
+// test's cyclic URDF). Cutting every link's hold on its children frees it with the model.
+void cut_link_cycles(const urdf::ModelInterface& urdf) {
+  for (const auto& [name, link] : urdf.links_) {
+    link->child_links.clear();
+    link->child_joints.clear();
+  }
+}
+
 // urdfdom accepts a link that is the child of two joints, which makes its link graph a cycle
 // (the physics model builder would recurse for ever): every link must hang from one joint, and
 // every link be reached once from the root.
 void check_tree(const std::string& file, const urdf::ModelInterface& urdf) {
+  try {
+    check_tree_links(file, urdf);
+  } catch (...) {
+    cut_link_cycles(urdf);
+    throw;
+  }
+}
+
+void check_tree_links(const std::string& file, const urdf::ModelInterface& urdf) {
   std::map<std::string, std::string> parent_joint;  // child link -> the joint it hangs from
   for (const auto& [name, joint] : urdf.joints_) {
     const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);

@@ -38,7 +38,10 @@ TEST(SerialExecutorTest, AListenerHoldingItsReaderLockNeverWaitsForTheMainLoop) 
   const bool held = executor.wait_until(
       [&] {
         std::unique_lock<std::timed_mutex> lock(reader_lock, std::defer_lock);
-        got_lock = lock.try_lock_for(milliseconds(2000));
+        // until a system_clock time: GCC 12 waits for a steady_clock one with
+        // pthread_mutex_clocklock, which ThreadSanitizer does not see (it then reports the
+        // unlock as one of an unlocked mutex); pthread_mutex_timedlock it sees
+        got_lock = lock.try_lock_until(std::chrono::system_clock::now() + milliseconds(2000));
         return true;
       },
       milliseconds(0));
