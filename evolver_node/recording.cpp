@@ -1,6 +1,7 @@
 #include "evolver_node/recording.hpp"
 
 #include <charconv>
+#include <initializer_list>
 #include <cmath>
 
 #include "physics_node/robot_model.hpp"
@@ -37,26 +38,24 @@ void stamp(std::string& j, uint64_t ns) {
   j += "{\"sec\":" + std::to_string(ns / 1000000000u) + ",\"nsec\":" + std::to_string(ns % 1000000000u) + "}";
 }
 
-void vec3(std::string& j, double x, double y, double z) {
-  j += "{\"x\":";
-  number(j, x);
-  j += ",\"y\":";
-  number(j, y);
-  j += ",\"z\":";
-  number(j, z);
+// {"k0":v0,"k1":v1,...}: the numbers of a vector, quaternion or colour
+void numbers_object(std::string& j, std::initializer_list<std::pair<const char*, double>> fields) {
+  char sep = '{';
+  for (const auto& [key, value] : fields) {
+    j += sep;
+    j += '"';
+    j += key;
+    j += "\":";
+    number(j, value);
+    sep = ',';
+  }
   j += '}';
 }
 
+void vec3(std::string& j, double x, double y, double z) { numbers_object(j, {{"x", x}, {"y", y}, {"z", z}}); }
+
 void quat(std::string& j, double x, double y, double z, double w) {
-  j += "{\"x\":";
-  number(j, x);
-  j += ",\"y\":";
-  number(j, y);
-  j += ",\"z\":";
-  number(j, z);
-  j += ",\"w\":";
-  number(j, w);
-  j += '}';
+  numbers_object(j, {{"x", x}, {"y", y}, {"z", z}, {"w", w}});
 }
 
 void pose(std::string& j, const btTransform& t) {
@@ -69,15 +68,7 @@ void pose(std::string& j, const btTransform& t) {
 }
 
 void color(std::string& j, double r, double g, double b, double a) {
-  j += "{\"r\":";
-  number(j, r);
-  j += ",\"g\":";
-  number(j, g);
-  j += ",\"b\":";
-  number(j, b);
-  j += ",\"a\":";
-  number(j, a);
-  j += '}';
+  numbers_object(j, {{"r", r}, {"g", g}, {"b", b}, {"a", a}});
 }
 
 template <class T, class F>

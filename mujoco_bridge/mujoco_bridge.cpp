@@ -33,12 +33,7 @@ void MujocoBridge::advance(const std::vector<int>& commands, TickRecord& record)
 }
 
 bool MujocoBridge::link_poses(std::vector<LinkPose>& out) const {
-  if (!world_) {
-    out.clear();
-    return false;
-  }
-  world_->link_poses(out);
-  return true;
+  return physics::world_link_poses(world_.get(), out);
 }
 
 void MujocoBridge::torque_off() {

@@ -42,14 +42,7 @@ void PhysicsBridge::advance(const std::vector<int>& commands, TickRecord& record
   advance_world(*world_, commands, record);
 }
 
-bool PhysicsBridge::link_poses(std::vector<LinkPose>& out) const {
-  if (!world_) {
-    out.clear();
-    return false;
-  }
-  world_->link_poses(out);
-  return true;
-}
+bool PhysicsBridge::link_poses(std::vector<LinkPose>& out) const { return world_link_poses(world_.get(), out); }
 
 void PhysicsBridge::torque_off() {
   if (world_) world_->torque_off();

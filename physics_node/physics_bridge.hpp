@@ -35,6 +35,18 @@ void advance_world(World& world, const std::vector<int>& commands, TickRecord& r
   record.touched_obstacle = world.touched_obstacle();
 }
 
+// Bridge::link_poses of a simulating bridge whose world may not exist yet (before its first
+// episode): `world`'s link poses and true, or none and false.
+template <class World>
+bool world_link_poses(const World* world, std::vector<LinkPose>& out) {
+  if (world == nullptr) {
+    out.clear();
+    return false;
+  }
+  world->link_poses(out);
+  return true;
+}
+
 class PhysicsBridge : public Bridge {
  public:
   // Builds the immutable model once; throws InputError for what Bullet cannot represent.

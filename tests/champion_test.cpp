@@ -96,16 +96,21 @@ TEST(ChampionTest, AiboStandUpChampionReproducesItsFitness) {
 // The best stand-up so far (docs/results.md, "Per-IHU CMA-ES"; not a solution: four paws at
 // 87 % of the stand height, short of issue 16's 90 %), found by one CMA-ES per IHU: its
 // fitness bit for bit from lying, on four paws, the trunk above the crouches of every ESP run.
-TEST(ChampionTest, AiboStandUpByPerIhuCmaesReproducesItsFitnessOnFourPaws) {
-  const LoadedChampion c = load_champion(testing::source_dir() / "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_seed1.pbtxt",
-                                         testing::source_dir() / "robots");
+// A stand-up champion from lying: its fitness bit for bit, on four paws; its final height.
+double expect_stand_up_on_four_paws(const std::string& file) {
+  SCOPED_TRACE(file);
+  const LoadedChampion c = load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
   const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
-  ASSERT_EQ(starts.size(), 1u);
+  EXPECT_EQ(starts.size(), 1u);
   EXPECT_EQ(starts.front().pose, "lying");
   const EpisodeResult r = run_inprocess(c, starts).front();
   EXPECT_EQ(r.fitness, c.champion.fitness());
   EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
-  EXPECT_GT(r.measurement("final_height_m", 0), 0.12);
+  return r.measurement("final_height_m", 0);
+}
+
+TEST(ChampionTest, AiboStandUpByPerIhuCmaesReproducesItsFitnessOnFourPaws) {
+  EXPECT_GT(expect_stand_up_on_four_paws("robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_seed1.pbtxt"), 0.12);
 }
 
 // The stand-up solved (issue 16's bar: four paws at >= 90 % of the stand, 0.131 m), by one
@@ -115,15 +120,7 @@ TEST(ChampionTest, AiboStandUpsOfTheTaskWeightedPerIhuCmaesStandOnFourPawsAboveT
   for (const char* file : {"robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed1.pbtxt",
                            "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed2.pbtxt",
                            "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_task5_seed3.pbtxt"}) {
-    SCOPED_TRACE(file);
-    const LoadedChampion c = load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
-    const auto starts = generation_starts(c.champion.experiment(), c.robot, c.champion.generation() - 1);
-    ASSERT_EQ(starts.size(), 1u);
-    EXPECT_EQ(starts.front().pose, "lying");
-    const EpisodeResult r = run_inprocess(c, starts).front();
-    EXPECT_EQ(r.fitness, c.champion.fitness());
-    EXPECT_EQ(r.measurement("contacts_down", -1), 4.0);
-    EXPECT_GE(r.measurement("final_height_m", 0), 0.131);
+    EXPECT_GE(expect_stand_up_on_four_paws(file), 0.131) << file;
   }
 }
 

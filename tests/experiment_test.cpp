@@ -23,6 +23,19 @@ struct Loaded {
                       testing::source_dir() / "robots");
 };
 
+// validate_experiment's message for `e` changed by `set`, or "" if it is taken.
+std::string refusal_of(const schema::Experiment& e, const RobotDescription& robot,
+                       const std::function<void(schema::Experiment&)>& set) {
+  schema::Experiment k = e;
+  set(k);
+  try {
+    validate_experiment(k, robot, "x.pbtxt");
+  } catch (const InputError& err) {
+    return std::string(err.what());
+  }
+  return std::string();
+}
+
 TEST(ExperimentTest, DefaultsAreTheIssuesTableOne) {
   schema::Experiment e;
   EXPECT_EQ(e.esp().hidden_units(), 8);
@@ -271,16 +284,7 @@ TEST(ExperimentTest, ShapingMeasuresTheFinalAnglesClosenessToThePoseAndIsValidat
   EXPECT_DOUBLE_EQ(fitness_shaping(weighted, aibo)->fitness(scored),
                    with_relay.fitness(scored) + 4 * 0.25);
 
-  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
-    schema::Experiment k = e;
-    set(k);
-    try {
-      validate_experiment(k, aibo, "x.pbtxt");
-    } catch (const InputError& err) {
-      return std::string(err.what());
-    }
-    return std::string();
-  };
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
   EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_pose("sitting");
@@ -382,16 +386,7 @@ TEST(ExperimentTest, TheWalksLiftCreditPaysEachLegsActuatorsForTheirPawsLifts) {
   EXPECT_DOUBLE_EQ(s.fitness(r), e.task().shaping().fitness_weight() * 0.01 + e.task().shaping().relay_weight() * 0.5 +
                                      e.task().shaping().survival_weight() * 5.0 / 20.0);
 
-  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
-    schema::Experiment k = e;
-    set(k);
-    try {
-      validate_experiment(k, aibo, "x.pbtxt");
-    } catch (const InputError& err) {
-      return std::string(err.what());
-    }
-    return std::string();
-  };
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
   EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
   EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->set_name("stand_up"); })
                 .find("task.shaping.lift_credit_cap: needs task walk"),
