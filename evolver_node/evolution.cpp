@@ -383,10 +383,16 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       out << " + " << shaping->relay_weight << " x (1 - sensor relay error)";
     if (shaping->survival_weight > 0)
       out << " + " << shaping->survival_weight << " x the share of the episode run";
+    if (shaping->gait_weight > 0)
+      out << " + " << shaping->gait_weight << " x the least-counted paw's share of " << shaping->gait_cap;
     if (shaping->ihu_credit_weight > 0)
       out << "; each IHU's neurons also get " << shaping->ihu_credit_weight
           << (experiment.task().shaping().lift_credit_cap() > 0
-                  ? " x its own part (a leg's actuator: its paw's lifts up to " +
+                  ? " x its own part (a leg's actuator: its paw's " +
+                        std::string(experiment.task().shaping().lift_credit_counts() == schema::FitnessShaping::STEPS
+                                        ? "steps"
+                                        : "lifts") +
+                        " up to " +
                         std::to_string(experiment.task().shaping().lift_credit_cap()) +
                         ", over that; a sensor: 1 - relay error)"
                   : std::string(" x its own part (joint term or 1 - relay error)"));

@@ -261,6 +261,15 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
     require_range(file, at + "relay_weight", sh.relay_weight(), 0.0, 1e6);
     require_range(file, at + "fitness_weight", sh.fitness_weight(), 1e-12, 1e6);
     require_range(file, at + "survival_weight", sh.survival_weight(), 0.0, 1e6);
+    require_range(file, at + "gait_weight", sh.gait_weight(), 0.0, 1e6);
+    if (sh.gait_weight() > 0 && !lift_credit) {
+      throw InputError(file, at + "gait_weight", "needs lift_credit_cap > 0 (the count it is capped at)",
+                       str(sh.gait_weight()));
+    }
+    if (sh.lift_credit_counts() != schema::FitnessShaping::LIFTS && !lift_credit) {
+      throw InputError(file, at + "lift_credit_counts", "needs lift_credit_cap > 0",
+                       schema::FitnessShaping::LiftCount_Name(sh.lift_credit_counts()));
+    }
     require_range(file, at + "ihu_credit_weight", sh.ihu_credit_weight(), 0.0, 1e6);
     require_range(file, at + "overshoot_scale_rad", sh.overshoot_scale_rad(), 0.0, 1e3);
     if (sh.overshoot_scale_rad() > 0 && sh.scale() != schema::FitnessShaping::START_DISTANCE) {
@@ -619,6 +628,13 @@ double FitnessShaping::joint_term(const EpisodeResult& r, const Joint& j) const 
   return std::fmax(lowest_term, 1.0 - std::fabs(off) / (past ? j.overshoot_scale_rad : j.scale_rad));
 }
 
+double FitnessShaping::gait(const EpisodeResult& r) const {
+  if (!(gait_weight > 0) || gait_measurements.empty()) return 0.0;
+  double least = gait_cap;
+  for (const std::string& m : gait_measurements) least = std::fmin(least, r.measurement(m, 0));
+  return gait_weight * std::fmax(0.0, least) / gait_cap;
+}
+
 double FitnessShaping::closeness(const EpisodeResult& r) const {
   double sum = 0;
   for (const Joint& j : joints) {
@@ -684,6 +700,15 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
       joint_names.push_back(j.joint());
     }
   }
+  const std::string counted = c.lift_credit_counts() == schema::FitnessShaping::STEPS ? "steps_" : "lifts_";
+  if (c.gait_weight() > 0) {
+    s.gait_weight = c.gait_weight();
+    s.gait_cap = c.lift_credit_cap();
+    for (const DeviceInfo& d : robot.devices) {
+      if (d.role == schema::Device::FRONT_FOOT || d.role == schema::Device::HIND_FOOT)
+        s.gait_measurements.push_back(counted + d.name);
+    }
+  }
   s.ihu_credit_weight = c.ihu_credit_weight();
   if (s.ihu_credit_weight > 0) {
     for (std::size_t i = 0; i < robot.devices.size(); ++i) {
@@ -695,12 +720,12 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         const std::string& joint = robot.spec.device(static_cast<int>(i)).joint();
         const int paw = c.lift_credit_cap() > 0 && !joint.empty() ? contact_below_joint(robot, joint) : -1;
         if (paw >= 0) {
-          credit.lift_measurement = "lifts_" + robot.devices[static_cast<std::size_t>(paw)].name;
+          credit.lift_measurement = counted + robot.devices[static_cast<std::size_t>(paw)].name;
           credit.lift_cap = c.lift_credit_cap();
           credit.blame_devices.push_back(paw);
           for (std::size_t k = 0; k < robot.devices.size(); ++k) {
-            const schema::Device& s = robot.spec.device(static_cast<int>(k));
-            if (s.type() == schema::Device::JOINT_ANGLE && s.joint() == joint) credit.blame_devices.push_back(static_cast<int>(k));
+            const schema::Device& dev = robot.spec.device(static_cast<int>(k));
+            if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) credit.blame_devices.push_back(static_cast<int>(k));
           }
         }
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {

@@ -99,7 +99,7 @@ struct FitnessShaping {
   struct IhuCredit {
     int joint = -1;                 // index into `joints`
     std::string relay_measurement;  // relay_error_<sensor>
-    std::string lift_measurement;   // lifts_<paw> (lift_credit_cap), counted up to lift_cap
+    std::string lift_measurement;   // lifts_<paw> or steps_<paw> (lift_credit_cap), up to lift_cap
     double lift_cap = 0;
     // the walk's blame: -1 when the rule that ended the episode was broken by one of these
     // devices (its joint's angle sensor, its leg's paw: the result's broken_device)
@@ -107,6 +107,10 @@ struct FitnessShaping {
   };
   double fitness_weight = 1;  // x the task's fitness
   double survival_weight = 0;  // x time_s / episode_s
+  // x min over `gait_measurements` (every paw's lifts_ or steps_) of min(count, gait_cap) / gait_cap
+  double gait_weight = 0;
+  double gait_cap = 1;
+  std::vector<std::string> gait_measurements;
   double episode_s = 1;
   double weight = 0;
   double relay_weight = 0;  // x (1 - sensor_relay_error)
@@ -123,13 +127,16 @@ struct FitnessShaping {
   void add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const;
   // what the optimiser ranks: fitness_weight x the task's fitness + weight x closeness
   // + relay_weight x (1 - the result's sensor_relay_error) + survival_weight x time_s / episode_s
+  // + gait_weight x the least-counted paw's share
   double fitness(const EpisodeResult& r) const {
     const double relay =
         relay_weight > 0 ? relay_weight * (1 - r.measurement("sensor_relay_error", 1)) : 0.0;
     const double survival =
         survival_weight > 0 ? survival_weight * std::fmin(1.0, r.measurement("time_s", 0) / episode_s) : 0.0;
-    return fitness_weight * r.fitness + weight * closeness(r) + relay + survival;
+    return fitness_weight * r.fitness + weight * closeness(r) + relay + survival + gait(r);
   }
+  // gait_weight x min over the paws of min(count, gait_cap) / gait_cap (0 without gait_weight)
+  double gait(const EpisodeResult& r) const;
 };
 // Empty without task.shaping.
 std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,

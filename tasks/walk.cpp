@@ -90,10 +90,12 @@ TaskOutcome Walk::finish() {
       {"front_lifts", front_lifts},
       {"hind_lifts", hind_lifts},
   };
-  // every paw's own lifts after the landing and before the episode ended (lifts_<paw>: the
-  // walk's per-IHU credit)
+  // every paw's own lifts after the landing and before the episode ended (lifts_<paw>), and its
+  // steps: those lifts that landed again (steps_<paw>); the walk's per-IHU credits
   for (std::size_t p = 0; p < paw_names_.size(); ++p) {
-    if (!paw_names_[p].empty()) out.measurements.push_back({"lifts_" + paw_names_[p], paw_lifts[p]});
+    if (paw_names_[p].empty()) continue;
+    out.measurements.push_back({"lifts_" + paw_names_[p], paw_lifts[p]});
+    out.measurements.push_back({"steps_" + paw_names_[p], static_cast<double>(rules_.steps(static_cast<int>(p)))});
   }
   return out;
 }

@@ -31,6 +31,11 @@ void WalkRules::fail(int rule, uint32_t tick, const std::string& reason, int dev
   if (!broken_) broken_ = RuleBreak{rule, tick, "tick " + std::to_string(tick) + ": " + reason, device};
 }
 
+int WalkRules::steps(int device) const {
+  const auto i = static_cast<std::size_t>(device);
+  return device >= 0 && i < steps_.size() ? steps_[i] : 0;
+}
+
 void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   const auto angle_rule = [&](int rule, const std::vector<int>& joints, double lo, double hi) {
     if (!on(rule)) return;
@@ -53,6 +58,8 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   if (first) {
     paw_down_.assign(r.size(), -1);
     disagree_.assign(r.size(), 0);
+    lifted_settled_.assign(r.size(), 0);
+    steps_.assign(r.size(), 0);
   }
   std::vector<int> lifted;
   for (int p : paws_) {
@@ -66,7 +73,13 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
     if (disagree_[i] < std::max(1, spec_.paw_debounce_ticks)) continue;
     disagree_[i] = 0;
     paw_down_[i] = reading;
-    if (reading == 0) lifted.push_back(p);
+    if (reading == 0) {
+      lifted.push_back(p);
+      lifted_settled_[i] = tick >= spec_.settle_ticks;
+    } else if (lifted_settled_[i]) {
+      ++steps_[i];
+      lifted_settled_[i] = 0;
+    }
   }
 
   if (on(3) && tick >= spec_.settle_ticks) {

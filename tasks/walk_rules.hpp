@@ -61,6 +61,10 @@ class WalkRules {
   // Lifts seen so far, in order, as device indices (the gait's lift sequence).
   const std::vector<int>& lifts() const { return lifts_; }
   const std::vector<uint32_t>& lift_ticks() const { return lift_ticks_; }  // of each of lifts()
+  // A paw's steps so far: landings (its debounced state going from up to down) that follow a
+  // lift at or after settle_ticks, so a bounce on landing is no step and a paw held up all
+  // along makes none. 0 for a device that is not a paw.
+  int steps(int device) const;
 
  private:
   bool on(int rule) const { return (enabled_ >> (rule - 1)) & 1u; }
@@ -79,6 +83,9 @@ class WalkRules {
   std::vector<int> lifts_;
   std::vector<uint32_t> lift_ticks_;
   int waiting_front_ = -1;           // a front paw that lifted, waiting for a back lift
+  // per device: whether its last lift came at or after settle_ticks, and its steps
+  std::vector<char> lifted_settled_;
+  std::vector<int> steps_;
 };
 
 }  // namespace ihu::tasks

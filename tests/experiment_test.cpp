@@ -399,6 +399,59 @@ TEST(ExperimentTest, TheWalksLiftCreditPaysEachLegsActuatorsForTheirPawsLifts) {
             std::string::npos);
 }
 
+TEST(ExperimentTest, TheWalksStepCreditAndGaitTermCountEveryPawsSteps) {
+  const auto robots = testing::source_dir() / "robots";
+  const schema::Experiment e =
+      load_experiment(testing::source_dir() / "experiments/aibo_walk_cmaes_per_ihu_steps.pbtxt", robots);
+  const RobotDescription aibo = load_robot(robots, e.robot());
+  const schema::FitnessShaping& c = e.task().shaping();
+  ASSERT_EQ(c.lift_credit_counts(), schema::FitnessShaping::STEPS);
+  ASSERT_GT(c.gait_weight(), 0);
+  const FitnessShaping s = *fitness_shaping(e, aibo);
+  const double cap = c.lift_credit_cap(), w = c.ihu_credit_weight();
+  EpisodeResult r;
+  r.fitness = 0.02;
+  // lh held up all along: one lift, no step; lf steps past the cap
+  r.measurements = {{"lifts_lf_paw", 14}, {"steps_lf_paw", 13}, {"lifts_rf_paw", 4}, {"steps_rf_paw", 3},
+                    {"lifts_lh_paw", 1},  {"steps_lh_paw", 0},  {"lifts_rh_paw", 6}, {"steps_rh_paw", 5},
+                    {"sensor_relay_error", 0.5}, {"time_s", 20.0}};
+  std::vector<double> credit(aibo.devices.size(), 0.0);
+  s.add_ihu_credit(r, credit);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const std::string& name = aibo.devices[i].name;
+    if (aibo.devices[i].kind != DeviceKind::kActuator) continue;
+    const double own = name.rfind("lf_", 0) == 0 ? 1.0 : name.rfind("rf_", 0) == 0 ? 3 / cap
+                       : name.rfind("rh_", 0) == 0 ? 5 / cap : 0.0;
+    EXPECT_DOUBLE_EQ(credit[i], w * own) << name;
+  }
+  const double base = c.fitness_weight() * 0.02 + c.relay_weight() * 0.5 + c.survival_weight();
+  EXPECT_DOUBLE_EQ(s.fitness(r), base);  // lh made no step: the least-stepping paw's share is 0
+  r.measurements[5].value = 2;           // lh steps twice: now rf's 3 is not the least, lh's 2 is
+  EXPECT_DOUBLE_EQ(s.fitness(r), base + c.gait_weight() * 2 / cap);
+  for (auto& m : r.measurements)
+    if (m.name.rfind("steps_", 0) == 0) m.value = 40;  // every paw past the cap
+  EXPECT_DOUBLE_EQ(s.fitness(r), base + c.gait_weight());
+
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
+  EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
+  const auto no_cap = [](schema::Experiment& k) {
+    k.mutable_task()->mutable_shaping()->clear_lift_credit_cap();
+    k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(0);
+    k.mutable_task()->mutable_shaping()->set_pose("stand");
+    k.mutable_task()->mutable_shaping()->set_weight(1);
+  };
+  EXPECT_NE(refusal(no_cap).find("task.shaping.gait_weight: needs lift_credit_cap > 0"), std::string::npos)
+      << refusal(no_cap);
+  EXPECT_NE(refusal([&](schema::Experiment& k) {
+              no_cap(k);
+              k.mutable_task()->mutable_shaping()->clear_gait_weight();
+            }).find("task.shaping.lift_credit_counts: needs lift_credit_cap > 0 (value 'STEPS')"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->mutable_shaping()->set_gait_weight(-1); })
+                .find("task.shaping.gait_weight"),
+            std::string::npos);
+}
+
 TEST(ExperimentTest, RuleSwitchesTurnTheWalkRulesOnInTheirOrder) {
   const auto robots = testing::source_dir() / "robots";
   const schema::Experiment e =

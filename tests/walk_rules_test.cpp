@@ -252,6 +252,47 @@ TEST(WalkTaskTest, EveryPawsLiftsAreMeasuredUntilTheEpisodeEnds) {
   EXPECT_EQ(measured("lifts_rh_paw"), 1.0);
   EXPECT_EQ(measured("front_lifts"), 4.0);
   EXPECT_EQ(measured("hind_lifts"), 2.0);
+  // steps: the lifts that landed again; rf's second lift broke the rule and never landed
+  EXPECT_EQ(measured("steps_lf_paw"), 2.0);
+  EXPECT_EQ(measured("steps_rf_paw"), 1.0);
+  EXPECT_EQ(measured("steps_lh_paw"), 1.0);
+  EXPECT_EQ(measured("steps_rh_paw"), 1.0);
+}
+
+TEST(WalkTaskTest, APawsStepsAreItsSettledLiftsThatLandAgain) {
+  // a bounce of lh on landing (ticks 3-4, before settle_ticks 10); then lh is lifted at tick 12
+  // and held up to the end; rh steps twice; lf lifts once, then rh; lf lands after the end
+  std::vector<std::vector<double>> trace(3, pose(1, 1, 1, 1));
+  trace.push_back(pose(1, 1, 0, 1));
+  trace.push_back(pose(1, 1, 1, 1));
+  while (trace.size() < 12) trace.push_back(pose(1, 1, 1, 1));
+  for (const auto& p : {pose(1, 1, 0, 1), pose(1, 1, 0, 1), pose(1, 1, 0, 1), pose(1, 1, 0, 1)})
+    trace.push_back(p);
+  const std::size_t held = trace.size();
+  trace.resize(held + 8, pose(1, 1, 0, 1));
+  // rh and lf may only lift while lh is down (three paws down): lh lands at held, lifts again after
+  trace[held] = pose(1, 1, 1, 0);       // lh lands (its settled lift: a step), rh lifts
+  trace[held + 1] = pose(1, 1, 1, 1);   // rh lands: a step
+  trace[held + 2] = pose(1, 1, 1, 0);   // rh again
+  trace[held + 3] = pose(1, 1, 1, 1);   // and lands: rh's second step
+  trace[held + 4] = pose(0, 1, 1, 1);   // lf lifts ...
+  trace[held + 5] = pose(1, 1, 0, 1);   // ... lands (a step), and lh lifts for good
+  trace[held + 6] = pose(1, 1, 0, 1);
+  trace[held + 7] = pose(1, 1, 0, 1);   // the episode ends with lh up: that lift is no step
+  auto walk = make_task(kWalk, devices(), kAllWalkRules);
+  for (uint32_t t = 0; t < trace.size(); ++t) walk->on_tick(tick(t, 0.01 * t, 0.0, 0.14, 0.0, trace[t]));
+  ASSERT_FALSE(walk->done());
+  const TaskOutcome out = walk->finish();
+  const auto measured = [&](const std::string& name) {
+    for (const auto& m : out.measurements)
+      if (m.name == name) return m.value;
+    return -1.0;
+  };
+  EXPECT_EQ(measured("lifts_lh_paw"), 2.0);  // the bounce is no lift after the landing
+  EXPECT_EQ(measured("steps_lh_paw"), 1.0);  // the bounce landed, but before settling; the last lift never did
+  EXPECT_EQ(measured("steps_rh_paw"), 2.0);
+  EXPECT_EQ(measured("steps_lf_paw"), 1.0);
+  EXPECT_EQ(measured("steps_rf_paw"), 0.0);
 }
 
 TEST(WalkTaskTest, TheTaskJudgesPawsThroughItsContactDebounce) {
