@@ -10,7 +10,9 @@
 #   - resident (VmRSS) and proportional (Pss) memory of every ihu_node after the episodes
 #     (mean and largest).
 #   bench/society_bench.sh [--robot two_wheeled] [--champion FILE] [--config FILE]
-#                          [--short-s 10] [--long-s 310] [--substeps N]
+#                          [--short-s 10] [--long-s 310] [--substeps N] [--secure DIR]
+# --secure: the DDS societies and the evolver join with DDS-Security (secure_society.sh), for
+# its cost (docs/security.md); the in-process figures are the same either way.
 # --substeps overrides the physics substeps of every episode (1 isolates the society's own
 # cost from the physics); the default is the experiment's.
 set -euo pipefail
@@ -25,6 +27,7 @@ while [ $# -gt 0 ]; do
     --short-s) ihu_value "$@"; short_s=$2; shift 2 ;;
     --long-s) ihu_value "$@"; long_s=$2; shift 2 ;;
     --substeps) ihu_value "$@"; substeps=(--substeps "$2"); shift 2 ;;
+    --secure) ihu_value "$@"; ihu_use_secure "$2"; shift 2 ;;
     *) echo "society_bench.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -63,7 +66,7 @@ evaluations() {
   awk -F, 'NR == 2 { printf "%.2f (%d episodes in %.2f s)", $4, $3, $2 }' "$work/evo/timing.csv"
 }
 
-echo "robot $robot, champion $champion, control period $period s${substeps:+, substeps ${substeps[1]}}, episodes of $short_s s and $long_s s"
+echo "robot $robot, champion $champion, control period $period s${substeps:+, substeps ${substeps[1]}}, episodes of $short_s s and $long_s s, DDS-Security ${IHU_SECURE:+on ($IHU_SECURE)}${IHU_SECURE:-off}"
 echo "in-process relay: $(rate --inprocess --wiring relay) ticks/s"
 echo "in-process mesh:  $(rate --inprocess --wiring mesh) ticks/s"
 echo "in-process: $(evaluations --inprocess) evaluations/s (1 worker, the experiment's wiring and substeps)"

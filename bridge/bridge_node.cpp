@@ -23,9 +23,11 @@ void configure_safety(BridgeDriver& driver, const schema::Safety& safety, const 
   driver.set_event_log([name](const std::string& event) { std::cout << name << ": safety: " << event << std::endl; });
 }
 
-void run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSignal& shutdown,
-                     const std::string& name, std::size_t ihus, const std::function<std::string()>& summary) {
+bool run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSignal& shutdown,
+                     const std::string& name, std::size_t ihus, const std::function<std::string()>& summary,
+                     std::chrono::milliseconds join_limit) {
   const bool real_time = driver.real_time();
+  const auto started = std::chrono::steady_clock::now();
   bool announced = false;
   uint64_t lost = 0, replaced = 0;
   bool running = false;
@@ -61,6 +63,11 @@ void run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSigna
       announced = true;
       std::cout << name << ": all " << ihus << " IHUs up" << std::endl;
     }
+    if (!announced && join_limit.count() > 0 && std::chrono::steady_clock::now() - started > join_limit) {
+      std::cout << name << ": not every one of the " << ihus << " IHUs heard within " << join_limit.count() / 1000
+                << " s (a DDS-Security handshake left unfinished); stopping, to be started again" << std::endl;
+      return false;
+    }
   }
   fabric.spin_until(
       [&] {
@@ -71,6 +78,7 @@ void run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSigna
         return true;
       },
       std::chrono::milliseconds(0));
+  return true;
 }
 
 }  // namespace ihu

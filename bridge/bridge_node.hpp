@@ -23,9 +23,14 @@ void configure_safety(BridgeDriver& driver, const schema::Safety& safety, const 
 // std::runtime_error with the reason (it needs root or CAP_SYS_NICE).
 void set_fifo_priority(int priority);
 
-// `summary` (may be empty) adds the bridge's own counters to the last line.
-void run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSignal& shutdown,
+// `summary` (may be empty) adds the bridge's own counters to the last line. `join_limit` > 0:
+// gives up (returns false, after one line) when not every IHU was heard within it, so that the
+// supervisor starts the bridge again with a fresh participant: with DDS-Security, Fast DDS
+// 2.9.1 sometimes leaves one handshake of a society started at once unfinished for good
+// (docs/security.md). Returns true when stopped by the signal.
+bool run_bridge_node(dds::DdsFabric& fabric, BridgeDriver& driver, ShutdownSignal& shutdown,
                      const std::string& name, std::size_t ihus,
-                     const std::function<std::string()>& summary = {});
+                     const std::function<std::string()>& summary = {},
+                     std::chrono::milliseconds join_limit = std::chrono::milliseconds(0));
 
 }  // namespace ihu

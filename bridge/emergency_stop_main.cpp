@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   cli.add_option("--source", source, "who (default: emergency_stop@HOST)");
   cli.add_option("--domain", domain, "DDS domain id");
   cli.add_option("--pool", pool, "pool of the bridges (default: $IHU_POOL or 'default')");
+  std::string secure = ihu::dds::default_secure_dir().string();
+  cli.add_option("--secure", secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)");
   cli.add_option("--wait-s", wait_s, "wait this long for the bridges to be heard (default 5)")->check(CLI::Range(0.1, 600.0));
   try {
     cli.parse(argc, argv);
@@ -48,7 +50,7 @@ int main(int argc, char** argv) {
       gethostname(host, sizeof host - 1);
       source = std::string("emergency_stop@") + host;
     }
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "emergency_stop", ihu::parse_pool(pool, "--pool")});
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "emergency_stop", ihu::parse_pool(pool, "--pool"), secure, "operator"});
     ihu::EndpointSpec spec;
     spec.name = "emergency_stop";
     spec.says = {ihu::Topic::kEmergencyStop};

@@ -8,10 +8,12 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -65,12 +67,19 @@ void with_topic(Topic t, F&& f) {
 }
 
 // "ihu_<pool>_announce" for the manifest, "ihu_<pool>_stop" for emergency stops (every
-// bridge of the pool hears them), "ihu_<pool>_<robot>_s<K>" for the rest
+// bridge of the pool hears them), "ihu_<pool>_<robot>_s<K>" for the rest; an IHU writes its
+// output and readiness in a partition of its own, "ihu_<pool>_<robot>_s<K>_<device>", so that
+// DDS-Security's permissions can let it write those and no other IHU's (docs/security.md)
 std::string partition_of(const std::string& pool, Topic t, const EndpointSpec& spec) {
   if (t == Topic::kManifest) return "ihu_" + pool + "_announce";
   if (t == Topic::kEmergencyStop) return "ihu_" + pool + "_stop";
-  return "ihu_" + pool + "_" + spec.robot + "_s" + std::to_string(spec.society);
+  const std::string society = "ihu_" + pool + "_" + spec.robot + "_s" + std::to_string(spec.society);
+  const bool own = (t == Topic::kOutput || t == Topic::kReady) && !spec.device.empty();
+  return own ? society + "_" + spec.device : society;
 }
+
+// A reader's partitions: the writers' partition, and for an IHU's topics every device's
+bool per_device(Topic t) { return t == Topic::kOutput || t == Topic::kReady; }
 
 }  // namespace
 
@@ -78,6 +87,64 @@ std::filesystem::path default_profiles_file() {
   if (const char* env = std::getenv("IHU_DDS_PROFILES")) return env;
   return std::filesystem::path(IHU_SOURCE_DIR) / "dds" / "ihu_profiles.xml";
 }
+
+std::filesystem::path default_secure_dir() {
+  const char* env = std::getenv("IHU_SECURE");
+  return env != nullptr ? env : "";
+}
+
+namespace {
+
+// The DDS-Security plugins on a participant (docs/security.md): PKI-DH authentication,
+// permissions and governance signed by the society's CA, AES-GCM-GMAC. Every file is checked
+// before Fast DDS sees it, so a missing one is one line naming it.
+void add_security(fdds::DomainParticipantQos& qos, const std::filesystem::path& dir, const std::string& identity) {
+  const std::string flag = std::getenv("IHU_SECURE") != nullptr ? "IHU_SECURE" : "--secure";
+  if (!std::filesystem::is_directory(dir))
+    throw InputError("command line", flag, "is no directory (make one with launch_scripts/secure_society.sh)", dir.string());
+  const auto need = [&](const std::filesystem::path& f) {
+    if (!std::filesystem::is_regular_file(f))
+      throw InputError(f.string(), "file", "missing from the security directory (launch_scripts/secure_society.sh makes it)",
+                       identity);
+    return "file://" + std::filesystem::absolute(f).string();
+  };
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", need(dir / "ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", need(dir / identity / "cert.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", need(dir / identity / "key.pem"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", need(dir / "ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", need(dir / "governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", need(dir / identity / "permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // A handshake request to a participant that has not yet discovered the sender is dropped,
+  // and Fast DDS 2.9.1 gives up after its few resends: announce for longer at start-up, so
+  // that both sides discover each other while the resends last (docs/security.md)
+  auto& announce = qos.wire_protocol().builtin.discovery_config.initial_announcements;
+  announce.count = 20;
+  announce.period = eprosima::fastrtps::Duration_t(0, 150000000);
+}
+
+// What the security plugins refuse is said in the process's log: Fast DDS logs a refused grant
+// (a SECURITY error) but a failed authentication not at all.
+class SecurityLog : public fdds::DomainParticipantListener {
+ public:
+  explicit SecurityLog(std::string identity) : identity_(std::move(identity)) {}
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    std::cerr << "dds: security: " << identity_ << " refused participant " << guid.str()
+              << ": its authentication failed (no certificate of this society's CA)" << std::endl;
+  }
+
+ private:
+  std::string identity_;
+};
+
+}  // namespace
 
 std::string default_pool() {
   const char* env = std::getenv("IHU_POOL");
@@ -94,6 +161,7 @@ int default_domain() {
 }
 
 struct DdsFabric::Impl {
+  std::unique_ptr<fdds::DomainParticipantListener> security_log;  // outlives the participant
   fdds::DomainParticipant* participant = nullptr;
   std::string participant_profile;  // "<it>_<topic>_writer" overrides "ihu_<topic>_writer"
   std::string pool;
@@ -196,7 +264,9 @@ class DdsEndpoint : public Endpoint {
       writer_qos_[static_cast<std::size_t>(t)] = qos;
     }
     for (Topic t : spec.hears) {
-      fdds::Subscriber* sub = subscriber(partition_of(fabric_.pool, t, spec));
+      EndpointSpec society = spec;
+      society.device.clear();
+      fdds::Subscriber* sub = subscriber(partition_of(fabric_.pool, t, society), per_device(t));
       fdds::DataReaderQos qos;
       const std::string profile = std::string("ihu_") + profile_stem(t) + "_reader";
       if (sub->get_datareader_qos_from_profile(override_of(profile), qos) != ReturnCode_t::RETCODE_OK &&
@@ -308,11 +378,12 @@ class DdsEndpoint : public Endpoint {
     return pub;
   }
 
-  fdds::Subscriber* subscriber(const std::string& partition) {
-    auto& sub = subscribers_[partition];
+  fdds::Subscriber* subscriber(const std::string& partition, bool every_device) {
+    auto& sub = subscribers_[partition + (every_device ? "_*" : "")];
     if (sub == nullptr) {
       fdds::SubscriberQos qos = fabric_.participant->get_default_subscriber_qos();
       qos.partition().push_back(partition.c_str());
+      if (every_device) qos.partition().push_back((partition + "_*").c_str());
       sub = fabric_.participant->create_subscriber(qos);
     }
     return sub;
@@ -358,6 +429,10 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
     throw std::runtime_error(file.string() + ": participant profile '" + profile + "' missing");
   }
   qos.name(options.name);
+  if (!options.secure_dir.empty()) {
+    add_security(qos, options.secure_dir, options.identity);
+    impl_->security_log = std::make_unique<SecurityLog>(options.identity);
+  }
   impl_->participant_profile = profile;
   // The participant id picks this process's shared-memory ports. Fast DDS 2.9 gives a new
   // participant the lowest free id, so a process restarted after a crash takes the dead one's
@@ -372,12 +447,19 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
     qos.wire_protocol().participant_id =
         forced != nullptr ? std::atoi(forced)
                           : static_cast<int32_t>((static_cast<uint32_t>(::getpid()) * 7919u + fabrics_made++) % 119u);
-    impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+    impl_->participant = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos,
+                                                     impl_->security_log.get(), fdds::StatusMask::none());
     if (forced != nullptr) break;
+    // another id moves past one taken in this process, but will not mend a certificate or a
+    // grant: a few tries, not 119 of the same error
+    if (!options.secure_dir.empty() && attempt >= 4) break;
   }
   if (impl_->participant == nullptr) {
-    throw std::runtime_error("cannot create a DDS participant on domain " +
-                             std::to_string(options.domain));
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options.domain) +
+                             (options.secure_dir.empty() ? std::string()
+                                                         : " with identity '" + options.identity + "' of " +
+                                                               options.secure_dir.string() +
+                                                               " (Fast DDS's SECURITY error above says why)"));
   }
 }
 

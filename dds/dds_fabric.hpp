@@ -19,7 +19,15 @@ struct DdsOptions {
   std::string participant_profile;         // empty: $IHU_DDS_PARTICIPANT or "ihu_participant"
   std::string name = "ihu";                // participant name, for tools
   std::string pool = "default";            // checked with parse_pool
+  // DDS-Security (docs/security.md): a directory made by launch_scripts/secure_society.sh, and
+  // this participant's identity in it (a subdirectory: "bridge", "evolver", "operator",
+  // "ihu_<device>"). Empty: no security.
+  std::filesystem::path secure_dir;
+  std::string identity;
 };
+
+// $IHU_SECURE, else empty (no security).
+std::filesystem::path default_secure_dir();
 
 // $IHU_DDS_PROFILES, else dds/ihu_profiles.xml of the source tree.
 std::filesystem::path default_profiles_file();

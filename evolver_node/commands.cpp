@@ -184,7 +184,7 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
         << engine_name(engine) << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool")});
+    dds::DdsFabric fabric({options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool"), options.secure, "evolver"});
     Farm farm(fabric, dds_farm_options(robot.name));
     out << "evolve: waiting for " << options.societies << " societ"
         << (options.societies == 1 ? "y" : "ies") << " of robot " << robot.name << " on DDS domain "
@@ -299,7 +299,7 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     mode = "inprocess-" + wiring + (engine == Engine::kBullet ? "" : std::string("-") + engine_name(engine));
     result = run_inprocess(recorder.get());
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool")});
+    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool"), options.secure, "evolver"});
     Farm farm(fabric, dds_farm_options(champion.robot.name));
     farm.wait_for_societies(1);
     mode = "dds";

@@ -18,6 +18,7 @@ struct EvolveOptions {
   std::size_t societies = 1;        // DDS: societies to wait for before the first generation
   int domain = 0;
   std::string pool = "default";     // DDS: the pool of societies to use
+  std::string secure;               // DDS-Security directory (empty: none)
   std::optional<uint64_t> seed;     // overrides the config's
   std::optional<int> generations;   // overrides the config's
 };
@@ -29,6 +30,7 @@ struct EvaluateOptions {
   std::string engine;               // in-process engine, bullet or mujoco; empty: the experiment's
   int domain = 0;
   std::string pool = "default";
+  std::string secure;  // DDS-Security directory (empty: none)
   std::optional<uint64_t> seed;
   std::string start;                // "x,y,yaw" in m, m, rad
   std::string pose;                 // a named pose of the robot

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   e->add_option("--domain", evolve.domain, "DDS domain id")->excludes(e_inprocess);
   e->add_option("--pool", evolve.pool, "DDS: use the societies of this pool (default: $IHU_POOL or 'default')")
       ->excludes(e_inprocess);
+  evolve.secure = ihu::dds::default_secure_dir().string();
+  e->add_option("--secure", evolve.secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)")->excludes(e_inprocess);
   e->add_option("--seed", evolve.seed, "override the config's seed")->check(ihu::kNonNegativeInteger);
   e->add_option("--generations", evolve.generations, "override the config's generation count");
 
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
   v->add_option("--engine", evaluate.engine, "in-process engine: bullet or mujoco (default: the experiment's)");
   v->add_option("--domain", evaluate.domain, "DDS domain id")->excludes(v_inprocess);
   v->add_option("--pool", evaluate.pool, "DDS: use a society of this pool")->excludes(v_inprocess);
+  evaluate.secure = ihu::dds::default_secure_dir().string();
+  v->add_option("--secure", evaluate.secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)")->excludes(v_inprocess);
   v->add_option("--seed", evaluate.seed, "episode seed")->check(ihu::kNonNegativeInteger);
   v->add_option("--start", evaluate.start, "start x,y,yaw (m, m, rad)");
   v->add_option("--pose", evaluate.pose, "named start pose of the robot");

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain id");
   std::string pool = ihu::dds::default_pool();
   cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
+  std::string secure = ihu::dds::default_secure_dir().string();
+  cli.add_option("--secure", secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& bad) {
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
       throw ihu::InputError(robot.spec_file.string(), "device", "robot has no such device",
                             options.device);
     }
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "ihu_" + options.device, ihu::parse_pool(pool, "--pool")});
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "ihu_" + options.device, ihu::parse_pool(pool, "--pool"), secure,
+                                "ihu_" + options.device});
     ihu::IhuApp app(fabric, options);
     std::cout << "ihu_node " << options.device << ": society " << options.society << ", "
               << wiring << " wiring, domain " << domain << std::endl;

@@ -10,7 +10,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev libfoonathan-memory-dev fastddsgen fastdds-tools
   libeigen3-dev libbullet-dev libprotobuf-dev protobuf-compiler
   libgtest-dev libgmock-dev libcli11-dev liburdfdom-dev libmujoco-dev
-  iproute2 procps util-linux python3 xz-utils nodejs chromium
+  iproute2 procps util-linux python3 xz-utils nodejs chromium openssl
 )
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 

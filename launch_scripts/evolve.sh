@@ -5,13 +5,14 @@
 # evolver re-sends the evaluation it lost), a dead evolver too, from its last checkpoint; the
 # run's result is the same as if nothing had died.
 #   evolve.sh --config FILE [--societies K] [--wiring mesh|relay] [--run-dir DIR] [--domain D]
-#             [--pool P] [-- more evolver_node evolve flags, e.g. --seed 3 --generations 10]
+#             [--pool P] [--secure DIR] [-- more evolver_node evolve flags, e.g. --seed 3 --generations 10]
 #   evolve.sh --resume RUN_DIR [--societies K] [--wiring mesh|relay] [--domain D] [-- ...]
 #             continues a run from its checkpoint (any number of societies: same result)
 # The pool (default: one of this launcher's own) keeps other experiments on the domain apart.
 #   evolve.sh --config FILE --remote-societies K --pool P --lan [--discovery-server IP:PORT]
 #             starts no society: evaluates on K societies of pool P started elsewhere with
 #             society.sh --lan (docs/hosts.md)
+# --secure DIR: every process joins with DDS-Security (secure_society.sh; docs/security.md).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -25,11 +26,12 @@ while [ $# -gt 0 ]; do
     --domain) ihu_value "$@"; domain=$2; shift 2 ;;
     --run-dir) ihu_value "$@"; run_dir=$2; shift 2 ;;
     --pool) ihu_value "$@"; pool=$2; shift 2 ;;
+    --secure) ihu_value "$@"; ihu_use_secure "$2"; shift 2 ;;
     --remote-societies) ihu_value "$@"; remote=1; societies=$2; shift 2 ;;
     --lan) lan=1; shift ;;
     --discovery-server) ihu_value "$@"; servers=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "evolve.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -89,6 +91,7 @@ if [ $remote -eq 0 ]; then
 else
   ihu_log "evaluating on $societies societies of pool $pool elsewhere"
 fi
+[ -z "${IHU_SECURE:-}" ] || sleep 0.1  # one at a time with DDS-Security (ihu_start_society)
 ihu_spawn "$run_dir/evolver.log" "$IHU_BIN/evolver_node" evolve "${start[@]}" \
   --societies "$societies" --domain "$domain" --pool "$pool" "${extra[@]}"
 evolver=${IHU_CHILDREN[-1]}

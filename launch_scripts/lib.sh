@@ -129,6 +129,9 @@ ihu_start_society() {
     "$IHU_BIN/$IHU_BRIDGE_BIN" --robot "$robot" --society "$society" --wiring "$wiring" \
     --domain "$domain" --pool "$pool" "${host_args[@]}" "${IHU_BRIDGE_ARGS[@]}"
   for device in $devices; do
+    # with DDS-Security, processes started together sometimes leave an authentication
+    # handshake stuck for good in Fast DDS 2.9.1 (docs/security.md): one at a time
+    [ -z "${IHU_SECURE:-}" ] || sleep 0.1
     ihu_supervised "ihu_node $device of society $society" "$run_dir/ihu_s${society}_$device.log" \
       "$IHU_BIN/ihu_node" --robot "$robot" --device "$device" --society "$society" \
       --wiring "$wiring" --domain "$domain" --pool "$pool"
@@ -196,6 +199,15 @@ ihu_check_domain() {
 ihu_check_pool() {
   [[ $1 =~ ^[A-Za-z0-9_-]{1,32}$ ]] ||
     { echo "${0##*/}: --pool: letters, digits, '_' or '-', 1 to 32 of them (value '$1')" >&2; exit 2; }
+}
+
+# ihu_use_secure DIR: every child from here on joins with DDS-Security (IHU_SECURE: each binary
+# takes its role's identity from DIR, made by secure_society.sh; docs/security.md).
+ihu_use_secure() {
+  [ -f "$1/ca.pem" ] && [ -f "$1/governance.p7s" ] ||
+    { echo "${0##*/}: --secure: no ca.pem and governance.p7s in it (make it with launch_scripts/secure_society.sh) (value '$1')" >&2; exit 2; }
+  IHU_SECURE=$(cd "$1" && pwd)
+  export IHU_SECURE
 }
 
 # ihu_use_lan [DISCOVERY_SERVERS]: every child from here on talks UDP on every interface

@@ -5,7 +5,7 @@
 #   society.sh --robot NAME --society K [--wiring mesh|relay] [--domain D] [--pool P]
 #              [--run-dir DIR] [--lan [--discovery-server IP:PORT]] [--host LABEL]
 #              [--real-time [--deadline-fraction F]] [--bridge physics|servo [--port PATH] [--bus FILE]]
-#              [--engine bullet|mujoco] [--ros2]
+#              [--engine bullet|mujoco] [--ros2] [--secure DIR]
 # The society serves any evolver of its pool (default 'default'; evolver_node evolve --pool P)
 # on its DDS domain. --lan: over UDP on every interface, for an evolver on another host
 # (docs/hosts.md); --discovery-server: where multicast is absent. Society ids must be unique
@@ -16,6 +16,8 @@
 # --engine: the physics bridge's engine (default bullet; mujoco: docs/bridges.md "MuJoCo").
 # --ros2: the physics bridge also publishes rt/joint_states and rt/trunk_pose under ROS 2's
 # names and QoS, for ROS 2 tools (docs/recordings.md "ROS 2 tools").
+# --secure: every process joins with DDS-Security, its identity from DIR
+# (launch_scripts/secure_society.sh; docs/security.md).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -28,6 +30,7 @@ while [ $# -gt 0 ]; do
     --domain) ihu_value "$@"; domain=$2; shift 2 ;;
     --run-dir) ihu_value "$@"; run_dir=$2; shift 2 ;;
     --pool) ihu_value "$@"; pool=$2; shift 2 ;;
+    --secure) ihu_value "$@"; ihu_use_secure "$2"; shift 2 ;;
     --lan) lan=1; shift ;;
     --discovery-server) ihu_value "$@"; servers=$2; shift 2 ;;
     --host) ihu_value "$@"; host=$2; shift 2 ;;
@@ -40,7 +43,7 @@ while [ $# -gt 0 ]; do
               case $2 in bullet|mujoco) ;; *) echo "society.sh: --engine: must be bullet or mujoco (value '$2')" >&2; exit 2 ;; esac
               IHU_BRIDGE_ARGS+=(--engine "$2"); engine_given=1; shift 2 ;;
     --ros2) IHU_BRIDGE_ARGS+=(--ros2); ros2_given=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "society.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done

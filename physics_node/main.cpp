@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain id");
   std::string pool = ihu::dds::default_pool();
   cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
+  std::string secure = ihu::dds::default_secure_dir().string();
+  cli.add_option("--secure", secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)");
   cli.add_option("--host", host, "host label announced in the manifest (default: hostname)");
   int abandon_ms = 5000;
   cli.add_option("--abandon-after-ms", abandon_ms,
@@ -78,7 +80,11 @@ int main(int argc, char** argv) {
     const ihu::schema::Safety safety = robot.spec.safety();
     const std::unique_ptr<ihu::Bridge> simulation = ihu::make_simulation_bridge(robot, engine);
     ihu::Bridge& bridge = *simulation;
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool")});
+    if (ros2 && !secure.empty()) {
+      // the ROS 2 participant would need an identity of its own (SROS 2's enclaves)
+      throw ihu::InputError("command line", "--ros2", "cannot be used with --secure (or IHU_SECURE)", secure);
+    }
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool"), secure, "bridge"});
     ihu::BridgeDriver driver(society, w, host, bridge);
     driver.set_abandon_after(std::chrono::milliseconds(abandon_ms));
     ihu::configure_safety(driver, safety, "physics_node");
@@ -98,8 +104,10 @@ int main(int argc, char** argv) {
     std::cout << "physics_node " << robot_name << ": society " << society << ", " << wiring
               << " wiring, " << bridge.devices().size() << " IHUs, domain " << domain
               << (real_time ? ", real time" : "") << ", engine " << ihu::engine_name(engine) << std::endl;
-    ihu::run_bridge_node(fabric, driver, shutdown, "physics_node", bridge.devices().size());
-    return 0;
+    // secure: a society not complete within 30 s is started again (bridge/bridge_node.hpp)
+    const auto join_limit = std::chrono::milliseconds(secure.empty() ? 0 : 30000);
+    return ihu::run_bridge_node(fabric, driver, shutdown, "physics_node", bridge.devices().size(), {}, join_limit) ? 0
+                                                                                                                  : 1;
   } catch (const ihu::InputError& e) {
     std::cerr << e.what() << std::endl;
     return ihu::kExitBadInput;

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   cli.add_option("--wiring", wiring, "mesh or relay");
   cli.add_option("--domain", domain, "DDS domain id");
   cli.add_option("--pool", pool, "pool (experiment) of the society (default: $IHU_POOL or 'default')");
+  std::string secure = ihu::dds::default_secure_dir().string();
+  cli.add_option("--secure", secure, "DDS-Security: the society's directory from launch_scripts/secure_society.sh (default: $IHU_SECURE)");
   cli.add_option("--host", host, "host label announced in the manifest (default: hostname)");
   cli.add_option("--abandon-after-ms", abandon_ms, "answer an episode lost when no IHU spoke this long")
       ->check(CLI::Range(100, 3600000));
@@ -66,7 +68,7 @@ int main(int argc, char** argv) {
     if (bus_file.empty()) bus_file = (robot.directory / "servo_bus.pbtxt").string();
     const ihu::schema::Safety safety = robot.spec.safety();
     ihu::ServoBusBridge bridge(std::move(robot), bus_file, port);
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool")});
+    ihu::dds::DdsFabric fabric({domain, {}, {}, "bridge_" + robot_name, ihu::parse_pool(pool, "--pool"), secure, "bridge"});
     ihu::BridgeDriver driver(society, w, host, bridge);
     driver.set_abandon_after(std::chrono::milliseconds(abandon_ms));
     ihu::configure_safety(driver, safety, "servo_bridge_node");

@@ -14,6 +14,7 @@ EndpointSpec IhuUnit::endpoint_spec() const {
   spec.name = "ihu:" + device_name_;
   spec.society = society_;
   spec.robot = robot_;
+  spec.device = device_name_;
   spec.hears = {Topic::kManifest, Topic::kChromosome, Topic::kFrame};
   if (wiring_ == Wiring::kMesh) {
     spec.hears.push_back(Topic::kOutput);

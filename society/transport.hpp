@@ -25,6 +25,9 @@ struct EndpointSpec {
   // DDS: the tick-path partition is per robot too, so societies of two robots with the same
   // id in one pool never meet (the in-process bus carries one robot and ignores it)
   std::string robot;
+  // DDS: the IHU whose output and readiness this endpoint writes, in a partition of their own
+  // (so DDS-Security can grant each IHU its own); readers hear every device's. Empty: none.
+  std::string device;
 };
 
 class Endpoint {

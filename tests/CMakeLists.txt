@@ -56,6 +56,8 @@ ihu_add_test(recording_test SOURCES recording_test.cpp LIBS ihu::society TIMEOUT
 ihu_add_test(viewer_test SOURCES viewer_test.cpp LIBS ihu::society TIMEOUT 600)
 # ROS 2 naming: a plain Fast DDS subscriber with ROS 2's names hears a society (physics_node --ros2).
 ihu_add_test(ros2_naming_test SOURCES ros2_naming_test.cpp LIBS ihu::society ihu::ros2_types TIMEOUT 300)
+# DDS-Security: a secure society's champion, and strangers refused (launch_scripts/secure_society.sh, openssl).
+ihu_add_test(security_test SOURCES security_test.cpp LIBS ihu::society ihu::dds ihu::dds_types fastrtps TIMEOUT 400)
 # Fuzz targets, replayed: each one's seed corpus (fuzz/corpus/) and a fixed set of mutations.
 foreach(target robot experiment champion checkpoint dds)
   set(mutations 10000)
