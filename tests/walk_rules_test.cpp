@@ -224,6 +224,13 @@ TEST(WalkTaskTest, ABrokenRuleZeroesTheFitnessAndEndsTheEpisodeOnlyWhenTheRuleIs
 }
 
 // lifts_<paw>: each paw's own lifts, counted until the episode ends (the walk's per-IHU credit)
+// A task outcome's measurement by name; -1 when it has none.
+double measurement(const TaskOutcome& out, const std::string& name) {
+  for (const auto& m : out.measurements)
+    if (m.name == name) return m.value;
+  return -1.0;
+}
+
 TEST(WalkTaskTest, EveryPawsLiftsAreMeasuredUntilTheEpisodeEnds) {
   // a crawl: lf, rh, rf, lh, then lf again; then rf, after lf with no back paw, breaks rule 4
   std::vector<std::vector<double>> trace(12, pose(1, 1, 1, 1));
@@ -239,11 +246,7 @@ TEST(WalkTaskTest, EveryPawsLiftsAreMeasuredUntilTheEpisodeEnds) {
   for (uint32_t t = 0; t < trace.size() && !walk->done(); ++t)
     walk->on_tick(tick(t, 0.01 * t, 0.0, 0.14, 0.0, trace[t]));
   const TaskOutcome out = walk->finish();
-  const auto measured = [&](const std::string& name) {
-    for (const auto& m : out.measurements)
-      if (m.name == name) return m.value;
-    return -1.0;
-  };
+  const auto measured = [&](const std::string& name) { return measurement(out, name); };
   EXPECT_EQ(measured("broken_rule"), 4.0);
   EXPECT_EQ(measured("broken_device"), 3.0);  // rf_paw, out of turn
   EXPECT_EQ(measured("lifts_lf_paw"), 2.0);
@@ -283,11 +286,7 @@ TEST(WalkTaskTest, APawsStepsAreItsSettledLiftsThatLandAgain) {
   for (uint32_t t = 0; t < trace.size(); ++t) walk->on_tick(tick(t, 0.01 * t, 0.0, 0.14, 0.0, trace[t]));
   ASSERT_FALSE(walk->done());
   const TaskOutcome out = walk->finish();
-  const auto measured = [&](const std::string& name) {
-    for (const auto& m : out.measurements)
-      if (m.name == name) return m.value;
-    return -1.0;
-  };
+  const auto measured = [&](const std::string& name) { return measurement(out, name); };
   EXPECT_EQ(measured("lifts_lh_paw"), 2.0);  // the bounce is no lift after the landing
   EXPECT_EQ(measured("steps_lh_paw"), 1.0);  // the bounce landed, but before settling; the last lift never did
   EXPECT_EQ(measured("steps_rh_paw"), 2.0);
