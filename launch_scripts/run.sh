@@ -5,7 +5,7 @@
 # accelerometer axis), and the evolver, with the paper's Table 1 ESP (400 episodes of 10 s per
 # generation), for one generation of seed 3: ESP's first 400 teams, of which seed 3's best
 # holds the stand (4 movement commands in 10 s at 99.6 % of the stand height; seeds 1-12 scanned
-# in-process, docs/results.md "The main job"). A generation takes 7-10 minutes over DDS here
+# in-process, docs/results.md "The main job"). A generation takes 6.5-10 minutes over DDS here
 # (0.7-1.0 episodes/s), so one fits in the job's 15 minutes. Then the champion is replayed for
 # twice the evaluation time and recorded for the viewer.
 #   run.sh [--run-dir DIR] [--societies K] [--wiring mesh|relay] [--generations G] [--seed S]
@@ -32,7 +32,7 @@ done
 "$root/launch_scripts/build.sh"
 config=$root/experiments/aibo_stand.pbtxt
 echo "run.sh: evolving the Aibo stand ($config, seed $seed, $generations generations) over Fast DDS:"
-echo "run.sh: $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo ies) of 32 processes each; 7-10 minutes per generation on 2 cores"
+echo "run.sh: $societies $wiring societ$([ "$societies" = 1 ] && echo y || echo ies) of 32 processes each; 6.5-10 minutes per generation on 2 cores"
 # in the background, so that a TERM to this script reaches evolve.sh (which stops its
 # processes) instead of leaving it running without its parent
 "$root/launch_scripts/evolve.sh" --config "$config" --societies "$societies" --wiring "$wiring" \
