@@ -262,7 +262,7 @@ void BridgeDriver::try_begin() {
   try {
     check_episode(*start_);
     task_ = tasks::make_task(start_->task, bridge_.devices(), start_->rules,
-                             start_->contact_debounce_ticks);
+                             start_->contact_debounce_ticks, start_->run_to_end);
     bridge_.begin_episode(*start_);
     result_.trajectory.reserve(4 * static_cast<std::size_t>(start_->ticks));
   } catch (const BridgeFault& fault) {

@@ -160,6 +160,7 @@ ihu_dds::EpisodeStart to_dds(const EpisodeStart& m) {
   d.rules(m.rules);
   d.contact_debounce_ticks(m.contact_debounce_ticks);
   d.record_devices(m.record_devices);
+  d.run_to_end(m.run_to_end);
   return d;
 }
 
@@ -189,6 +190,7 @@ EpisodeStart from_dds(const ihu_dds::EpisodeStart& d) {
   m.rules = d.rules();
   m.contact_debounce_ticks = d.contact_debounce_ticks();
   m.record_devices = d.record_devices();
+  m.run_to_end = d.run_to_end();
   return m;
 }
 
@@ -204,7 +206,7 @@ ihu_dds::EpisodeResult to_dds(const EpisodeResult& m) {
   d.ignored_samples(m.ignored_samples);
   d.first_tick_latency_s(m.first_tick_latency_s);
   for (const Measurement& x : m.measurements) {
-    if (d.measurements().size() >= 64) break;
+    if (d.measurements().size() >= kMaxMeasurements) break;
     ihu_dds::Measurement w;
     w.name(bounded(x.name, 48));
     w.value(x.value);

@@ -253,6 +253,12 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
       throw InputError(file, at + "lift_credit_cap", "needs ihu_credit_weight > 0 (it is a per-IHU credit)",
                        std::to_string(sh.lift_credit_cap()));
     }
+    require_range(file, at + "soft_rules_weight", sh.soft_rules_weight(), 0.0, 1e6);
+    if (sh.soft_rules_weight() > 0 && e.task().name() != "walk") {
+      throw InputError(file, at + "soft_rules_weight",
+                       "needs task walk (the task whose rules it measures as shares), not " + e.task().name(),
+                       str(sh.soft_rules_weight()));
+    }
     // the pose is what the closeness and the joint credits measure: needed unless neither counts
     const bool needs_pose = sh.weight() > 0 || (sh.ihu_credit_weight() > 0 && !lift_credit) || sh.has_pose();
     if (needs_pose) require_pose(file, at + "pose", robot, sh.pose());
@@ -503,6 +509,7 @@ EpisodeStart base_start(const schema::Experiment& e, const RobotDescription& rob
   base.pose = robot.default_pose_name();
   base.rules = rules_on(e, 0);
   base.contact_debounce_ticks = static_cast<uint32_t>(e.task().contact_debounce_ticks());
+  base.run_to_end = e.task().shaping().soft_rules_weight() > 0;
   return base;
 }
 
@@ -650,9 +657,13 @@ void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> cr
     double part = 0;
     if (!c.lift_measurement.empty()) {
       part = std::fmin(r.measurement(c.lift_measurement, 0), c.lift_cap) / c.lift_cap;
-      const double culprit = r.measurement("broken_device", -1);
-      for (const int d : c.blame_devices) {
-        if (culprit == d) part -= 1;
+      if (soft_rules_weight > 0) {
+        for (const std::string& m : c.fault_measurements) part -= r.measurement(m, 0);
+      } else {
+        const double culprit = r.measurement("broken_device", -1);
+        for (const int d : c.blame_devices) {
+          if (culprit == d) part -= 1;
+        }
       }
     } else if (c.joint >= 0) {
       const double term = joint_term(r, joints[static_cast<std::size_t>(c.joint)]);
@@ -672,6 +683,7 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
   FitnessShaping s;
   s.fitness_weight = c.fitness_weight();
   s.survival_weight = c.survival_weight();
+  s.soft_rules_weight = c.soft_rules_weight();
   s.episode_s = e.task().episode_s();
   s.weight = c.weight();
   s.relay_weight = c.relay_weight();
@@ -726,6 +738,9 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
           for (std::size_t k = 0; k < robot.devices.size(); ++k) {
             const schema::Device& dev = robot.spec.device(static_cast<int>(k));
             if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) credit.blame_devices.push_back(static_cast<int>(k));
+          }
+          for (const int d : credit.blame_devices) {
+            credit.fault_measurements.push_back("fault_share_" + robot.devices[static_cast<std::size_t>(d)].name);
           }
         }
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {

@@ -102,11 +102,15 @@ struct FitnessShaping {
     std::string lift_measurement;   // lifts_<paw> or steps_<paw> (lift_credit_cap), up to lift_cap
     double lift_cap = 0;
     // the walk's blame: -1 when the rule that ended the episode was broken by one of these
-    // devices (its joint's angle sensor, its leg's paw: the result's broken_device)
+    // devices (its joint's angle sensor, its leg's paw: the result's broken_device); under
+    // soft rules minus each one's fault share over the episode (fault_share_<device>, a
+    // device without one, as a J2 sensor, counting 0)
     std::vector<int> blame_devices;
+    std::vector<std::string> fault_measurements;
   };
   double fitness_weight = 1;  // x the task's fitness
   double survival_weight = 0;  // x time_s / episode_s
+  double soft_rules_weight = 0;  // x walk_soft_fitness (the episodes run to their end)
   // x min over `gait_measurements` (every paw's lifts_ or steps_) of min(count, gait_cap) / gait_cap
   double gait_weight = 0;
   double gait_cap = 1;
@@ -127,13 +131,14 @@ struct FitnessShaping {
   void add_ihu_credit(const EpisodeResult& r, std::span<double> credit) const;
   // what the optimiser ranks: fitness_weight x the task's fitness + weight x closeness
   // + relay_weight x (1 - the result's sensor_relay_error) + survival_weight x time_s / episode_s
-  // + gait_weight x the least-counted paw's share
+  // + gait_weight x the least-counted paw's share + soft_rules_weight x walk_soft_fitness
   double fitness(const EpisodeResult& r) const {
     const double relay =
         relay_weight > 0 ? relay_weight * (1 - r.measurement("sensor_relay_error", 1)) : 0.0;
     const double survival =
         survival_weight > 0 ? survival_weight * std::fmin(1.0, r.measurement("time_s", 0) / episode_s) : 0.0;
-    return fitness_weight * r.fitness + weight * closeness(r) + relay + survival + gait(r);
+    const double soft = soft_rules_weight > 0 ? soft_rules_weight * r.measurement("walk_soft_fitness", 0) : 0.0;
+    return fitness_weight * r.fitness + weight * closeness(r) + relay + survival + gait(r) + soft;
   }
   // gait_weight x min over the paws of min(count, gait_cap) / gait_cap (0 without gait_weight)
   double gait(const EpisodeResult& r) const;

@@ -83,11 +83,15 @@ inline constexpr double kMinControlPeriod_s = 1e-4, kMaxControlPeriod_s = 1.0;
 inline constexpr int kMaxSubsteps = 10000;
 // The most weights a ChromosomePush carries (idl/society.idl: sequence<double, 8192>).
 inline constexpr int kMaxChromosomeWeights = 8192;
-// The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 64>).
-// The bridge reports one per CONTACT and per JOINT_ANGLE sensor, and 16 at most of its own and
-// the task's (8 and the walk's 7 today), so a robot has at most 48 such sensors.
-inline constexpr std::size_t kMaxMeasurements = 64;
-inline constexpr std::size_t kMaxMeasuredSensors = kMaxMeasurements - 16;
+// The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 128>).
+// The bridge reports 9 of its own, one per sensor (its relay error) and one more per CONTACT
+// and per JOINT_ANGLE sensor; the walk 9 of its own and up to 3 per paw and 1 per J1 and J3
+// sensor. robot_description's check keeps a robot's count within kMaxMeasurements:
+// kMeasurementsPerSensor per sensor and kFixedMeasurements for the rest.
+inline constexpr std::size_t kMaxMeasurements = 128;
+inline constexpr std::size_t kFixedMeasurements = 24;
+inline constexpr std::size_t kMeasurementsPerSensor = 4;
+inline constexpr std::size_t kMaxMeasuredSensors = (kMaxMeasurements - kFixedMeasurements) / kMeasurementsPerSensor;
 
 // How a simulating bridge integrates an episode (idl/experiment.proto PhysicsConfig, whose
 // defaults these are); a bridge to real hardware ignores it. The limits are what the evolver
@@ -132,6 +136,9 @@ struct EpisodeStart {
   uint32_t contact_debounce_ticks = 1;
   // answer with every device's raw reading after every tick (gait analysis)
   bool record_devices = false;
+  // a task with rules judges the whole episode: no early end at a broken rule (the walk's
+  // soft rules, task.shaping.soft_rules_weight)
+  bool run_to_end = false;
 };
 
 struct Measurement {

@@ -399,14 +399,11 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
     info.role = d.role();
     robot.devices.push_back(info);
   }
-  const auto measured =
-      std::count_if(robot.devices.begin(), robot.devices.end(), [](const DeviceInfo& d) {
-        return d.type == schema::Device::CONTACT || d.type == schema::Device::JOINT_ANGLE;
-      });
+  const auto measured = std::count_if(robot.devices.begin(), robot.devices.end(),
+                                      [](const DeviceInfo& d) { return d.kind == DeviceKind::kSensor; });
   if (static_cast<std::size_t>(measured) > kMaxMeasuredSensors) {
     throw InputError(file, "device",
-                     "more CONTACT and JOINT_ANGLE sensors than the " +
-                         std::to_string(kMaxMeasuredSensors) +
+                     "more sensors than the " + std::to_string(kMaxMeasuredSensors) +
                          " whose measurements an episode result carries",
                      std::to_string(measured));
   }

@@ -32,9 +32,11 @@ std::vector<std::string> task_names();
 int task_rule_count(const std::string& name);
 
 // Creates the named task for a robot, with its rules `rules` (bit i-1: rule i) switched on;
-// throws std::invalid_argument with a one-line reason for an unknown task or a robot that
-// lacks what the task needs.
+// `run_to_end`: a task with rules judges the whole episode and never ends it early
+// (EpisodeStart.run_to_end). Throws std::invalid_argument with a one-line reason for an
+// unknown task or a robot that lacks what the task needs.
 std::unique_ptr<Task> make_task(const std::string& name, const std::vector<DeviceInfo>& devices,
-                                uint32_t rules = 0, uint32_t contact_debounce_ticks = 1);
+                                uint32_t rules = 0, uint32_t contact_debounce_ticks = 1,
+                                bool run_to_end = false);
 
 }  // namespace ihu::tasks

@@ -45,9 +45,12 @@ WalkRuleSpec debounced(WalkRuleSpec spec, uint32_t contact_debounce_ticks) {
 
 }  // namespace
 
-Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t contact_debounce_ticks)
+Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t contact_debounce_ticks,
+           bool run_to_end)
     : rules_(debounced(walk_rule_spec(devices), contact_debounce_ticks), names_of(devices), rules),
-      paw_names_(devices.size()) {
+      run_to_end_(run_to_end),
+      paw_names_(devices.size()),
+      device_names_(names_of(devices)) {
   for (const int p : rules_.spec().front_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
   for (const int p : rules_.spec().back_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
 }
@@ -96,6 +99,16 @@ TaskOutcome Walk::finish() {
     if (paw_names_[p].empty()) continue;
     out.measurements.push_back({"lifts_" + paw_names_[p], paw_lifts[p]});
     out.measurements.push_back({"steps_" + paw_names_[p], static_cast<double>(rules_.steps(static_cast<int>(p)))});
+  }
+  if (run_to_end_) {
+    double kept = 1;
+    for (int rule = 1; rule <= 4; ++rule) kept *= 1.0 - rules_.broken_share(rule);
+    out.measurements.push_back({"walk_soft_fitness", height * distance * kept});
+    for (const auto* group : {&spec.j1, &spec.j3, &spec.front_paws, &spec.back_paws}) {
+      for (const int d : *group) {
+        out.measurements.push_back({"fault_share_" + device_names_[static_cast<std::size_t>(d)], rules_.fault_share(d)});
+      }
+    }
   }
   return out;
 }

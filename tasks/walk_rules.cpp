@@ -36,19 +36,38 @@ int WalkRules::steps(int device) const {
   return device >= 0 && i < steps_.size() ? steps_[i] : 0;
 }
 
+double WalkRules::broken_share(int rule) const {
+  if (rule < 1 || rule > 4 || !on(rule)) return 0.0;
+  if (rule == 4) return front_lifts_ > 0 ? static_cast<double>(front_lifts_out_of_turn_) / front_lifts_ : 0.0;
+  const uint32_t judged = rule == 3 ? settled_ticks_ : ticks_;
+  return judged > 0 ? static_cast<double>(broken_ticks_[rule - 1]) / judged : 0.0;
+}
+
+double WalkRules::fault_share(int device) const {
+  const auto i = static_cast<std::size_t>(device);
+  return device >= 0 && i < fault_ticks_.size() && ticks_ > 0 ? static_cast<double>(fault_ticks_[i]) / ticks_ : 0.0;
+}
+
 void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
+  if (fault_ticks_.size() < r.size()) fault_ticks_.resize(r.size(), 0);
+  ++ticks_;
   const auto angle_rule = [&](int rule, const std::vector<int>& joints, double lo, double hi) {
     if (!on(rule)) return;
+    bool broken_now = false;
     for (int j : joints) {
       const double a = r[static_cast<std::size_t>(j)];
       if (!(a > lo && a < hi)) {
-        std::ostringstream s;
-        s << names_[static_cast<std::size_t>(j)] << " at " << std::fixed << std::setprecision(4) << a
-          << " rad, outside " << range_text(lo, hi);
-        fail(rule, tick, s.str(), j);
-        return;
+        ++fault_ticks_[static_cast<std::size_t>(j)];
+        if (!broken_now) {
+          std::ostringstream s;
+          s << names_[static_cast<std::size_t>(j)] << " at " << std::fixed << std::setprecision(4) << a
+            << " rad, outside " << range_text(lo, hi);
+          fail(rule, tick, s.str(), j);
+        }
+        broken_now = true;
       }
     }
+    if (broken_now) ++broken_ticks_[rule - 1];
   };
   angle_rule(1, spec_.j1, spec_.j1_min, spec_.j1_max);
   angle_rule(2, spec_.j3, spec_.j3_min, spec_.j3_max);
@@ -83,9 +102,14 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
   }
 
   if (on(3) && tick >= spec_.settle_ticks) {
+    ++settled_ticks_;
     int n = 0;
     for (int p : paws_) n += paw_down_[static_cast<std::size_t>(p)];
     if (n < spec_.min_paws_down) {
+      ++broken_ticks_[2];
+      for (int p : paws_) {
+        if (!paw_down_[static_cast<std::size_t>(p)]) ++fault_ticks_[static_cast<std::size_t>(p)];
+      }
       // the blame: the paw that lifted last (this tick's first lift, else the earliest up)
       int culprit = lifted.empty() ? -1 : lifted.front();
       for (std::size_t k = 0; k < paws_.size() && culprit < 0; ++k)
@@ -103,7 +127,9 @@ void WalkRules::observe(uint32_t tick, const std::vector<double>& r) {
       waiting_front_ = -1;
       continue;
     }
+    if (on(4)) ++front_lifts_;
     if (waiting_front_ >= 0 && on(4)) {
+      ++front_lifts_out_of_turn_;
       fail(4, tick,
            names_[static_cast<std::size_t>(p)] + " lifted after " +
                names_[static_cast<std::size_t>(waiting_front_)] +

@@ -66,6 +66,16 @@ class WalkRules {
   // along makes none. 0 for a device that is not a paw.
   int steps(int device) const;
 
+  // How much of the episode each rule that is on was broken in, for a walk judged over its
+  // whole length (docs/walk.md "Soft rules"): rules 1 and 2 the share of the ticks with a
+  // joint outside its range, rule 3 of the ticks from settle_ticks on with too few paws down,
+  // rule 4 of the front lifts that came out of turn (0 with none). 0 for a rule that is off.
+  double broken_share(int rule) const;
+  // A device's part in those breaks, as a share of the ticks observed: a J1 or J3 sensor's
+  // ticks outside its range; a paw's ticks up while too few paws were down (from
+  // settle_ticks on, rule 3 on). 0 for any other device.
+  double fault_share(int device) const;
+
  private:
   bool on(int rule) const { return (enabled_ >> (rule - 1)) & 1u; }
   void fail(int rule, uint32_t tick, const std::string& reason, int device);
@@ -86,6 +96,11 @@ class WalkRules {
   // per device: whether its last lift came at or after settle_ticks, and its steps
   std::vector<char> lifted_settled_;
   std::vector<int> steps_;
+  // the breaks' accounting over every tick observed (broken_share, fault_share)
+  uint32_t ticks_ = 0, settled_ticks_ = 0;
+  uint32_t broken_ticks_[3] = {0, 0, 0};  // rules 1, 2, 3
+  uint32_t front_lifts_ = 0, front_lifts_out_of_turn_ = 0;
+  std::vector<uint32_t> fault_ticks_;      // per device
 };
 
 }  // namespace ihu::tasks

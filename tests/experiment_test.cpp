@@ -452,6 +452,59 @@ TEST(ExperimentTest, TheWalksStepCreditAndGaitTermCountEveryPawsSteps) {
             std::string::npos);
 }
 
+TEST(ExperimentTest, SoftRulesRunEveryEpisodeToItsEndAndBlameALegByItsFaultShares) {
+  const auto robots = testing::source_dir() / "robots";
+  const schema::Experiment e =
+      load_experiment(testing::source_dir() / "experiments/aibo_walk_cmaes_per_ihu_soft_rules.pbtxt", robots);
+  const RobotDescription aibo = load_robot(robots, e.robot());
+  const schema::FitnessShaping& c = e.task().shaping();
+  ASSERT_GT(c.soft_rules_weight(), 0);
+  for (const EpisodeStart& start : episode_starts(e, aibo)) EXPECT_TRUE(start.run_to_end);
+  const FitnessShaping s = *fitness_shaping(e, aibo);
+  const double cap = c.lift_credit_cap(), w = c.ihu_credit_weight();
+  EpisodeResult r;
+  r.fitness = 0;  // a rule broke
+  r.measurements = {{"steps_lf_paw", 5}, {"steps_rf_paw", 10}, {"steps_lh_paw", 2}, {"steps_rh_paw", 4},
+                    {"sensor_relay_error", 0.25}, {"time_s", 20.0}, {"walk_soft_fitness", 0.01},
+                    {"fault_share_lf_j1_angle", 0.1}, {"fault_share_lf_j3_angle", 0.05},
+                    {"fault_share_lf_paw", 0.2}, {"fault_share_rh_paw", 0.3},
+                    {"broken_device", 0}};  // the first break's device is not the blame here
+  EXPECT_DOUBLE_EQ(s.fitness(r), c.relay_weight() * 0.75 + c.gait_weight() * 2 / cap +
+                                     c.soft_rules_weight() * 0.01);
+  std::vector<double> credit(aibo.devices.size(), 0.0);
+  s.add_ihu_credit(r, credit);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const std::string& name = aibo.devices[i].name;
+    if (aibo.devices[i].kind != DeviceKind::kActuator) continue;
+    // each actuator: its paw's steps less its paw's and its own joint's fault shares
+    const double own = name == "lf_j1" ? 5 / cap - 0.2 - 0.1
+                       : name == "lf_j2" ? 5 / cap - 0.2
+                       : name == "lf_j3" ? 5 / cap - 0.2 - 0.05
+                       : name.rfind("rf_", 0) == 0 ? 1.0
+                       : name.rfind("lh_", 0) == 0 ? 2 / cap
+                                                   : 4 / cap - 0.3;
+    EXPECT_DOUBLE_EQ(credit[i], w * own) << name;
+  }
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
+  EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->mutable_shaping()->set_soft_rules_weight(-1); })
+                .find("task.shaping.soft_rules_weight"),
+            std::string::npos);
+  const std::string not_walk = refusal([](schema::Experiment& k) {
+    k.mutable_task()->set_name("stand_up");
+    k.mutable_task()->clear_contact_debounce_ticks();
+    k.mutable_task()->mutable_shaping()->clear_lift_credit_cap();
+    k.mutable_task()->mutable_shaping()->clear_gait_weight();
+    k.mutable_task()->mutable_shaping()->clear_lift_credit_counts();
+    k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(0);
+  });
+  EXPECT_NE(not_walk.find("task.shaping.soft_rules_weight: needs task walk"), std::string::npos) << not_walk;
+  // without soft rules the episodes end at their first break
+  schema::Experiment hard = e;
+  hard.mutable_task()->mutable_shaping()->clear_soft_rules_weight();
+  EXPECT_FALSE(episode_starts(hard, aibo).front().run_to_end);
+}
+
 TEST(ExperimentTest, RuleSwitchesTurnTheWalkRulesOnInTheirOrder) {
   const auto robots = testing::source_dir() / "robots";
   const schema::Experiment e =

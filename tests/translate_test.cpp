@@ -67,6 +67,7 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   m.rules = 0b1011;
   m.contact_debounce_ticks = 2;
   m.record_devices = true;
+  m.run_to_end = true;
   const EpisodeStart back = from_dds(through_cdr<ihu_dds::EpisodeStartPubSubType>(to_dds(m)));
   EXPECT_EQ(back.society, m.society);
   EXPECT_EQ(back.evaluation, m.evaluation);
@@ -90,7 +91,31 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
   EXPECT_EQ(back.rules, m.rules);
   EXPECT_EQ(back.contact_debounce_ticks, m.contact_debounce_ticks);
   EXPECT_EQ(back.record_devices, m.record_devices);
+  EXPECT_EQ(back.run_to_end, m.run_to_end);
 }
 
 }  // namespace
+TEST(TranslateTest, AResultCarriesAsManyMeasurementsAsTheBoundWithTheirFullNames) {
+  // the Aibo's soft-rule walk reports 73 measurements (docs/walk.md "Soft rules"); a result
+  // carries up to kMaxMeasurements, names up to the IDL's 48 characters
+  EpisodeResult m;
+  m.society = 2;
+  m.evaluation = 77;
+  m.ticks = 625;
+  m.fitness = 0.0375;
+  for (std::size_t i = 0; i < kMaxMeasurements; ++i) {
+    std::string name = "fault_share_" + std::to_string(i) + "_";
+    name.resize(48, 'x');
+    m.measurements.push_back({name, 0.5 + static_cast<double>(i)});
+  }
+  const EpisodeResult back = from_dds(through_cdr<ihu_dds::EpisodeResultPubSubType>(to_dds(m)));
+  ASSERT_EQ(back.measurements.size(), kMaxMeasurements);
+  for (std::size_t i = 0; i < kMaxMeasurements; ++i) {
+    EXPECT_EQ(back.measurements[i].name, m.measurements[i].name);
+    EXPECT_EQ(back.measurements[i].value, m.measurements[i].value);
+  }
+  EXPECT_EQ(back.fitness, m.fitness);
+  EXPECT_EQ(back.ticks, m.ticks);
+}
+
 }  // namespace ihu::dds

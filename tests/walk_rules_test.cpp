@@ -309,6 +309,53 @@ TEST(WalkTaskTest, TheTaskJudgesPawsThroughItsContactDebounce) {
   }
 }
 
+TEST(WalkTaskTest, JudgedOverTheWholeEpisodeTheRulesBecomeSharesOfIt) {
+  // 20 ticks, landed by tick 10: lf and rh up together at 12-13 (rule 3 for 2 of the 10
+  // judged ticks), lf_j1 out of range at 15 (rule 1 for 1 of 20), rf lifts at 16 and lf at 18
+  // with no back lift between (rule 4 for 1 of the 3 front lifts)
+  std::vector<std::vector<double>> trace(20, pose(1, 1, 1, 1));
+  trace[12] = trace[13] = pose(0, 1, 1, 0);
+  trace[15] = pose(1, 1, 1, 1, 0.3);
+  trace[16] = pose(1, 0, 1, 1);
+  trace[18] = pose(0, 1, 1, 1);
+  const auto run_walk = [&](bool run_to_end) {
+    auto walk = make_task(kWalk, devices(), kAllWalkRules, 1, run_to_end);
+    uint32_t ran = 0;
+    for (uint32_t t = 0; t < trace.size() && !walk->done(); ++t, ++ran)
+      walk->on_tick(tick(t, 0.01 * t, 0.0, 0.14, 0.0, trace[t]));
+    return std::make_pair(ran, walk->finish());
+  };
+  const auto [ran, out] = run_walk(true);
+  EXPECT_EQ(ran, 20u);  // never ended early
+  const auto measured = [&](const std::string& name) { return measurement(out, name); };
+  EXPECT_EQ(out.fitness, 0.0);  // the task's fitness: a rule broke
+  EXPECT_EQ(measured("broken_rule"), 3.0);
+  EXPECT_EQ(measured("broken_tick"), 12.0);
+  EXPECT_NEAR(measured("walk_soft_fitness"), 0.14 * 0.19 * (1 - 0.05) * (1 - 0.2) * (1 - 1.0 / 3), 1e-12);
+  EXPECT_NEAR(measured("fault_share_lf_j1"), 1.0 / 20, 1e-12);
+  EXPECT_EQ(measured("fault_share_lf_j3"), 0.0);
+  EXPECT_NEAR(measured("fault_share_lf_paw"), 2.0 / 20, 1e-12);
+  EXPECT_NEAR(measured("fault_share_rh_paw"), 2.0 / 20, 1e-12);
+  EXPECT_EQ(measured("fault_share_rf_paw"), 0.0);  // up alone: three paws down
+  EXPECT_EQ(measured("fault_share_lh_paw"), 0.0);
+  // steps over the whole episode
+  EXPECT_EQ(measured("steps_lf_paw"), 2.0);
+  EXPECT_EQ(measured("steps_rf_paw"), 1.0);
+  EXPECT_EQ(measured("steps_rh_paw"), 1.0);
+  // the rules as shares of what was judged, on the rules object itself
+  WalkRules rules(spec(), kNames, kAllWalkRules & ~8u);  // rule 4 off: no share
+  for (uint32_t t = 0; t < trace.size(); ++t) rules.observe(t, trace[t]);
+  EXPECT_NEAR(rules.broken_share(1), 1.0 / 20, 1e-12);
+  EXPECT_EQ(rules.broken_share(2), 0.0);
+  EXPECT_NEAR(rules.broken_share(3), 2.0 / 18, 1e-12);  // spec(): settled from tick 2
+  EXPECT_EQ(rules.broken_share(4), 0.0);
+  // by default the episode ends at the first break, and no shares are reported
+  const auto [ran_default, out_default] = run_walk(false);
+  EXPECT_EQ(ran_default, 13u);
+  EXPECT_EQ(measurement(out_default, "walk_soft_fitness"), -1.0);
+  EXPECT_EQ(measurement(out_default, "fault_share_lf_paw"), -1.0);
+}
+
 TEST(WalkTaskTest, ARobotWithoutTheRolesIsRefusedNamingTheRole) {
   std::vector<DeviceInfo> list = devices();
   list[4].role = list[5].role = 0;
