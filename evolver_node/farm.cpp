@@ -97,9 +97,10 @@ void Farm::wait_for_societies(std::size_t count) {
             if (s->manifest.complete && !s->endpoint) to_open.push_back({id, s.get(), s->manifest});
             ready += s->ready() ? 1 : 0;
           }
-          return ready >= count || !to_open.empty();
+          return ready >= count || !to_open.empty() || StopOnSignal::requested();
         },
         std::chrono::milliseconds(100));
+    if (StopOnSignal::requested()) throw Stopped();  // asked to stop while societies join
     // open endpoints here, on the caller's thread, not inside a DDS listener
     for (const Joining& joining : to_open) {
       const uint32_t id = joining.id;

@@ -107,6 +107,13 @@ while :; do
     wait "$evolver" || status=$?
     # done, or bad input: nothing to restart
     [ $status -eq 0 ] || [ $status -eq 2 ] && break
+    # stopped on request (its TERM or INT: a Ctrl-C, or someone's kill): so is the run; the
+    # society stops too, and --resume continues from the last checkpoint
+    if [ $status -eq 130 ] || [ $status -eq 143 ]; then
+      ihu_log "supervisor: the evolver (pid $evolver) was stopped by signal $((status - 128)); stopping the run (--resume $run_dir continues it)"
+      status=130
+      break
+    fi
     if [ $((SECONDS - evolver_started)) -lt 10 ]; then evolver_quick=$((evolver_quick + 1)); else evolver_quick=0; fi
     if [ $evolver_quick -ge "$IHU_CRASH_LOOP" ]; then
       ihu_log "supervisor: the evolver died $IHU_CRASH_LOOP times in a row within 10 s of its start; giving up"

@@ -153,6 +153,7 @@ ihu_stop_children() {
   done
   for pid in "${IHU_CHILDREN[@]}"; do
     if kill -0 "$pid" 2>/dev/null; then
+      ihu_log "stop: pid $pid did not stop within 5 s of its TERM; killed"
       kill -KILL "$pid" 2>/dev/null || true
       killed=1
     fi

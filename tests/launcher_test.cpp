@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <set>
 
 #include "test_support.hpp"
 #include "tiny_experiment.hpp"
@@ -110,6 +111,86 @@ TEST(LauncherTest, KillingEvolveShStopsEveryProcessItStarted) {
   }
   EXPECT_TRUE(alive.empty()) << alive.size() << " of " << children.size() << " children still run";
   for (pid_t p : alive) ::kill(p, SIGKILL);
+}
+
+// issue 19, item 4: a 33-process society (the Aibo's bridge and 31 IHUs, and the evolver)
+// stopped five times while it evolves: by a Ctrl-C to evolve.sh's whole process group (what
+// a terminal sends; stops 1, 3, 5), a TERM to evolve.sh's PID (2) and a TERM to the evolver's
+// alone (4: the supervisor must not restart what was stopped on request). Each time evolve.sh
+// exits 130 within 30 s, no process aborts or has to be killed, none is left running and no
+// Fast DDS file is left in /dev/shm.
+TEST(LauncherTest, A33ProcessSocietyStopsInOrderFiveTimes) {
+  ScratchDir dir("ihu_orderly_stop");
+  schema::Experiment e;
+  parse_text_proto(testing::source_dir() / "experiments/aibo_stand.pbtxt", e);
+  e.set_generations(100000);
+  e.clear_target_fitness();
+  e.mutable_esp()->set_subpopulation_size(4);
+  e.mutable_esp()->set_trials_per_neuron(2);
+  e.mutable_task()->set_episode_s(0.32);
+  write_text_proto(dir / "aibo.pbtxt", e);
+  const auto shm_files = [] {
+    std::set<std::string> names;
+    for (const auto& f : std::filesystem::directory_iterator("/dev/shm")) names.insert(f.path().filename().string());
+    return names;
+  };
+  const std::string domain = std::to_string(testing::private_domain());
+  for (int k = 0; k < 5; ++k) {
+    const bool ctrl_c = k % 2 == 0, evolver_only = k == 3;
+    SCOPED_TRACE(std::string("stop ") + std::to_string(k + 1) +
+                 (ctrl_c ? ", Ctrl-C" : evolver_only ? ", TERM to the evolver" : ", TERM"));
+    const std::set<std::string> before = shm_files();
+    const auto run = dir / ("run" + std::to_string(k));
+    std::vector<pid_t> children;
+    {
+      Child evolve({script("evolve.sh"), "--config", (dir / "aibo.pbtxt").string(), "--societies", "1", "--domain",
+                    domain, "--run-dir", run.string()},
+                   dir / ("evolve" + std::to_string(k) + ".log"), {}, true);
+      bool evolving = false;
+      // under way: a generation evaluated over the society, the next one running
+      for (int i = 0; i < 1200 && !evolving && evolve.running(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        const std::string generations = testing::read_text(run / "generations.csv");
+        evolving = std::count(generations.begin(), generations.end(), '\n') >= 2 + k % 2;
+      }
+      ASSERT_TRUE(evolving) << testing::read_text(dir / ("evolve" + std::to_string(k) + ".log"));
+      children = children_of_launcher(evolve.pid());
+      EXPECT_EQ(children.size(), 33u) << "the bridge, 31 IHUs and the evolver";
+      pid_t evolver = -1;
+      for (const pid_t p : children) {
+        if (testing::read_text("/proc/" + std::to_string(p) + "/cmdline").find("evolver_node") != std::string::npos)
+          evolver = p;
+      }
+      ASSERT_GT(evolver, 0);
+      ::kill(ctrl_c ? -evolve.pid() : evolver_only ? evolver : evolve.pid(), ctrl_c ? SIGINT : SIGTERM);
+      EXPECT_EQ(evolve.wait(std::chrono::milliseconds(30000)), 130);
+    }
+    std::vector<pid_t> alive = children;
+    for (int i = 0; i < 100 && !alive.empty(); ++i) {
+      std::erase_if(alive, [](pid_t p) { return ::kill(p, 0) != 0; });
+      if (!alive.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(alive.empty()) << alive.size() << " of " << children.size() << " processes still run";
+    for (pid_t p : alive) ::kill(p, SIGKILL);
+    // what a process that aborted or had to be killed leaves in the logs
+    std::vector<std::string> faults;
+    for (const auto& f : std::filesystem::directory_iterator(run)) {
+      if (f.path().extension() != ".log") continue;
+      const std::string text = testing::read_text(f.path());
+      for (const char* sign : {"Assertion", "terminate called", "Aborted", "owner died", "core dumped",
+                               "Segmentation", "killed by signal", "did not stop"}) {
+        if (text.find(sign) != std::string::npos) faults.push_back(f.path().filename().string() + ": " + sign);
+      }
+    }
+    const std::string launcher_log = testing::read_text(dir / ("evolve" + std::to_string(k) + ".log"));
+    if (launcher_log.find("did not stop") != std::string::npos) faults.push_back("evolve.sh: a process had to be killed");
+    EXPECT_TRUE(faults.empty()) << faults.size() << " fault(s), e.g. " << (faults.empty() ? "" : faults[0]);
+    std::vector<std::string> left;
+    for (const std::string& f : shm_files()) {
+      if (!before.count(f)) left.push_back(f);
+    }
+    EXPECT_TRUE(left.empty()) << left.size() << " new file(s) in /dev/shm, e.g. " << (left.empty() ? "" : left[0]);
+  }
 }
 
 TEST(LauncherTest, EvolveOverDdsGivesTheInProcessChampion) {

@@ -90,10 +90,12 @@ inline bool wait_for_society(const std::filesystem::path& run_dir, int ihus,
 }
 
 // A child process with stdout and stderr in `log`; stopped (TERM, then KILL) by PID.
+// `own_process_group`: it leads a process group of its own, as a shell's foreground job, so
+// that a Ctrl-C can be sent to it and everything it started (kill(-pid, SIGINT)).
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::filesystem::path& log,
-        const std::vector<std::string>& extra_env = {}) {
+        const std::vector<std::string>& extra_env = {}, bool own_process_group = false) {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -107,7 +109,14 @@ class Child {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), env.data()) != 0) pid_ = -1;
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    if (own_process_group) {
+      posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+      posix_spawnattr_setpgroup(&attributes, 0);
+    }
+    if (posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), env.data()) != 0) pid_ = -1;
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
   }
   ~Child() { stop(); }
