@@ -53,7 +53,7 @@ StopOnSignal::StopOnSignal() {
     while (!done_.load()) {
       timespec ts{0, 200 * 1000 * 1000};
       const int got = sigtimedwait(&wanted, nullptr, &ts);
-      if (got > 0) {
+      if (got > 0 && !done_.load()) {
         number().store(got);
         flag().store(true);
         return;
@@ -64,7 +64,13 @@ StopOnSignal::StopOnSignal() {
 
 StopOnSignal::~StopOnSignal() {
   done_.store(true);
-  if (watcher_.joinable()) watcher_.join();
+  if (watcher_.joinable()) {
+    // wake the watcher now rather than at its next 200 ms timeout (every evolver_node command
+    // used to take 0.2 s longer to exit): a SIGTERM aimed at that thread alone, which it takes
+    // as the end, not as a stop
+    pthread_kill(watcher_.native_handle(), SIGTERM);
+    watcher_.join();
+  }
 }
 
 void stop_with_launcher() {
