@@ -243,6 +243,38 @@ std::string rules_row(int generation, uint32_t rules, const std::vector<EpisodeR
   return row.str();
 }
 
+// The walk: how much each generation's episodes stepped, one row of steps.csv (issue 16, the
+// walk's search: best_trials.csv shows only the best trial, which may stand still while others
+// step). `paws`: the paw switches' names. A paw's steps are the walk's steps_<paw> (docs/walk.md
+// "Credit for steps"): lifts after the landing that landed again before the episode ended.
+std::string steps_header(const std::vector<std::string>& paws) {
+  std::string header = "generation,episodes,any_paw_stepped,every_paw_stepped,most_steps_of_least_paw";
+  for (const std::string& p : paws) header += ",mean_steps_" + p;
+  return header + "\n";
+}
+std::string steps_row(int generation, const std::vector<std::string>& paws, const std::vector<EpisodeResult>& results) {
+  int any = 0, every = 0;
+  double most_least = 0;
+  std::vector<double> sum(paws.size(), 0.0);
+  for (const EpisodeResult& r : results) {
+    double least = 1e300, total = 0;
+    for (std::size_t k = 0; k < paws.size(); ++k) {
+      const double n = r.measurement("steps_" + paws[k], 0);
+      least = std::min(least, n);
+      total += n;
+      sum[k] += n;
+    }
+    any += total > 0 ? 1 : 0;
+    every += least > 0 ? 1 : 0;
+    most_least = std::max(most_least, paws.empty() ? 0.0 : least);
+  }
+  std::ostringstream row;
+  row << generation << "," << results.size() << "," << any << "," << every << "," << most_least;
+  for (const double total : sum) row << "," << (results.empty() ? 0.0 : total / static_cast<double>(results.size()));
+  row << "\n";
+  return row.str();
+}
+
 // Mean of each measurement over a trial's episodes (same names in every episode of a task).
 std::vector<Measurement> mean_measurements(const std::vector<EpisodeResult>& results,
                                            std::size_t first, std::size_t count) {
@@ -296,6 +328,14 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   const auto rules_file = options.run_dir / "rules.csv";
   const auto schedule_file = options.run_dir / "schedule.csv";
   const bool has_rules = tasks_have_rules(experiment);
+  const auto steps_file = options.run_dir / "steps.csv";
+  std::vector<std::string> paws;  // the walk's paw switches, for steps.csv
+  if (experiment.task().name() == "walk") {
+    for (const DeviceInfo& d : robot.devices) {
+      if (d.role == schema::Device::FRONT_FOOT || d.role == schema::Device::HIND_FOOT) paws.push_back(d.name);
+    }
+  }
+  const bool has_steps = !paws.empty();
   const bool has_schedule = experiment.task().has_start_schedule();
   const int stages = schedule_stages(experiment);
   // task.shaping: the optimiser ranks by the shaped fitness, the champion by the task's
@@ -342,6 +382,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       keep_generations(rules_file, first_generation);
     if (has_rules && !std::filesystem::exists(rules_file))
       write_file_atomically(rules_file, kRulesHeader);
+    if (has_steps && std::filesystem::exists(steps_file))
+      keep_generations(steps_file, first_generation);
+    if (has_steps && !std::filesystem::exists(steps_file))
+      write_file_atomically(steps_file, steps_header(paws));
     if (has_schedule && std::filesystem::exists(schedule_file))
       keep_generations(schedule_file, first_generation);
     if (has_schedule && !std::filesystem::exists(schedule_file))
@@ -356,6 +400,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     write_file_atomically(timing_file, "generation,wall_s,evaluations,evaluations_per_s\n");
     std::filesystem::remove(best_file);  // its header needs the task's measurement names
     if (has_rules) write_file_atomically(rules_file, kRulesHeader);
+    if (has_steps) write_file_atomically(steps_file, steps_header(paws));
     if (has_schedule) write_file_atomically(schedule_file, schedule_header);
   }
   *checkpoint.mutable_experiment() = experiment;
@@ -364,6 +409,8 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   std::ofstream best_csv(best_file, std::ios::app);
   std::ofstream rules_csv;
   if (has_rules) rules_csv.open(rules_file, std::ios::app);
+  std::ofstream steps_csv;
+  if (has_steps) steps_csv.open(steps_file, std::ios::app);
   std::ofstream schedule_csv;
   if (has_schedule) schedule_csv.open(schedule_file, std::ios::app);
   // the champion's fitness from the task's own start(s): with a schedule the optimiser's best
@@ -560,6 +607,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       rules_csv << rules_row(g + 1, rules_on(experiment, fired), results);
       rules_csv.flush();
     }
+    if (has_steps) {
+      steps_csv << steps_row(g + 1, paws, results);
+      steps_csv.flush();
+    }
     if (improved) {
       summary.best_generation = g + 1;
       *checkpoint.mutable_champion() = trial_champion ? *trial_champion : champion_now(g + 1);
@@ -650,6 +701,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     // between the two leaves files a resume can trim, never fewer rows than the checkpoint
     for (const auto& f : {csv_file, best_file, timing_file}) sync_file(f);
     if (has_rules) sync_file(rules_file);
+    if (has_steps) sync_file(steps_file);
     if (has_schedule) sync_file(schedule_file);
     write_checkpoint(options.run_dir, checkpoint);
 

@@ -290,6 +290,13 @@ TEST_F(CheckpointTest, RuleSwitchesAreLoggedRescoreTheChampionAndSurviveAResume)
   // rules.csv: how every generation's episodes ended, under the rules on in it
   const std::string rules = testing::read_text(*dir_ / "walk_reference" / "rules.csv");
   EXPECT_EQ(testing::read_text(run / "rules.csv"), rules);
+  // steps.csv: how much every generation's episodes stepped, one row per generation
+  const std::string steps = testing::read_text(*dir_ / "walk_reference" / "steps.csv");
+  EXPECT_EQ(testing::read_text(run / "steps.csv"), steps);
+  EXPECT_EQ(steps.substr(0, steps.find('\n')),
+            "generation,episodes,any_paw_stepped,every_paw_stepped,most_steps_of_least_paw,mean_steps_lf_paw,"
+            "mean_steps_rf_paw,mean_steps_lh_paw,mean_steps_rh_paw");
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), '\n'), 5) << steps;
   std::istringstream lines(rules);
   std::string row;
   std::getline(lines, row);
