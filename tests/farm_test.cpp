@@ -20,10 +20,10 @@
 namespace ihu {
 namespace {
 
+using testing::script;
+
 using testing::Child;
 using testing::ScratchDir;
-
-std::string script(const std::string& name) { return (testing::source_dir() / "launch_scripts" / name).string(); }
 
 // Waits (bounded) until `pattern` matches the text of `file` (left in `text`); returns the
 // match and its groups, or nothing.

@@ -15,12 +15,10 @@
 namespace ihu {
 namespace {
 
+using testing::script;
+
 using testing::Child;
 using testing::ScratchDir;
-
-std::string script(const std::string& name) {
-  return (testing::source_dir() / "launch_scripts" / name).string();
-}
 
 std::vector<pid_t> pids_in(const std::string& log) {
   std::smatch m;

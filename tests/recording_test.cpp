@@ -15,6 +15,8 @@
 namespace ihu {
 namespace {
 
+using testing::json_field;
+
 const std::string kChampion = "robots/aibo_ers7/champions/stand_up_cmaes_per_ihu_seed1.pbtxt";
 
 std::string evolver() { return (testing::bin_dir() / "evolver_node").string(); }
@@ -35,11 +37,6 @@ std::string line_with(const std::string& text, const std::string& prefix) {
     if (line.rfind(prefix, 0) == 0) return line;
   }
   return "";
-}
-
-std::string json_field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  return std::regex_search(json, m, std::regex("\"" + key + "\":\"?([-0-9a-f.eE+]+)")) ? m[1].str() : "?";
 }
 
 TEST(RecordingTest, AnInProcessRecordingReadsBackWithEveryTickAndTheEpisodesTrajectory) {
@@ -87,6 +84,7 @@ TEST(RecordingTest, AnInProcessRecordingReadsBackWithEveryTickAndTheEpisodesTraj
   EXPECT_NE(episode.find(" ticks=156"), std::string::npos) << episode;
   EXPECT_NE(episode.find(" links=19"), std::string::npos) << episode;
   const std::string result = line_with(s, "metadata result ");
+  ASSERT_FALSE(json_field(out, "trajectory_digest").empty() || json_field(out, "fitness").empty()) << out;
   EXPECT_NE(result.find(" trajectory_digest=" + json_field(out, "trajectory_digest")), std::string::npos) << result;
   EXPECT_NE(result.find(" fitness=" + json_field(out, "fitness")), std::string::npos) << result;
 
@@ -136,6 +134,7 @@ TEST(RecordingTest, ADdsSocietysRecordingIsTheInProcessOneByteForByte) {
             0)
       << dds;
   society.stop();
+  ASSERT_FALSE(json_field(dds, "trajectory_digest").empty()) << dds;
   EXPECT_EQ(json_field(dds, "trajectory_digest"), json_field(out, "trajectory_digest"));
   EXPECT_NE(dds.find("\"mode\":\"dds\""), std::string::npos) << dds;
   const std::string a = testing::read_text(dir / "inprocess.mcap");

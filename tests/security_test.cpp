@@ -31,15 +31,10 @@
 namespace ihu {
 namespace {
 
+using testing::json_field;
+using testing::script;
+
 using testing::ScratchDir;
-
-std::string script(const std::string& name) { return (testing::source_dir() / "launch_scripts" / name).string(); }
-
-std::string json_field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\":\"?([^,\"}]*)"))) return "";
-  return m[1].str();
-}
 
 // makes a society's security directory with the project's script
 void make_security(const std::filesystem::path& out) {
@@ -329,6 +324,7 @@ TEST(SecurityTest, StrangersGetNoSampleAcceptedAndTheirAttemptsAreLogged) {
   }
   ASSERT_EQ(status, 0) << secure;
   // the episode is the in-process one: nothing of the strangers' got in
+  ASSERT_FALSE(json_field(alone, "trajectory_digest").empty()) << alone;
   EXPECT_EQ(json_field(secure, "trajectory_digest"), json_field(alone, "trajectory_digest")) << secure;
   EXPECT_NE(secure.find("\"mode\":\"dds\""), std::string::npos) << secure;
   for (Intruder* i : {&plain, &other_ca}) {

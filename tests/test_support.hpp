@@ -15,6 +15,7 @@
 #include <iostream>
 #include <iterator>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -32,6 +33,17 @@ inline std::filesystem::path source_dir() {
 inline std::filesystem::path bin_dir() {
   const char* d = std::getenv("IHU_BIN_DIR");
   return d ? d : std::filesystem::current_path() / "build" / "bin";
+}
+
+// A launcher of the project by name (launch_scripts/NAME).
+inline std::string script(const std::string& name) { return (source_dir() / "launch_scripts" / name).string(); }
+
+// The value of `key` in a one-line JSON object (an `evaluate` result), as written and without
+// its quotes; "" when the key is absent.
+inline std::string json_field(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\":\"?([^,\"}]*)"))) return "";
+  return m[1].str();
 }
 
 // A fresh directory under /tmp, removed with the object.
