@@ -151,5 +151,22 @@ TEST(SocietyEquivalenceTest, AiboRecurrentWalkAndItsGaitRecordAgreeOverEveryWiri
   });
 }
 
+// The walk's soft rules (docs/walk.md "Soft rules"): the episode runs to its end past a broken
+// rule (EpisodeStart.run_to_end travels to the bridge over DDS too) and reports the rules as
+// shares, the same on every wiring.
+TEST(SocietyEquivalenceTest, AiboSoftRuleWalkRunsPastItsBrokenRuleOverEveryWiring) {
+  ScratchDir dir("ihu_equivalence_soft_walk");
+  const auto champion = write_random_champion(dir, "aibo_walk_cmaes_per_ihu_soft_rules.pbtxt", 1, 13);
+  expect_all_wirings_agree("aibo_ers7_soft_paws_interpolated", champion, dir, {}, [](const std::string& json) {
+    EXPECT_GT(measurement_in(json, "movements"), 10) << json;
+    EXPECT_GT(measurement_in(json, "broken_rule"), 0) << json;
+    EXPECT_LT(measurement_in(json, "broken_tick"), 30) << json;
+    EXPECT_NE(json.find("\"ticks\":31,"), std::string::npos) << json;  // 1 s of 32 ms ticks, every one run
+    EXPECT_EQ(measurement_in(json, "fitness"), 0) << json;                 // the task: a rule broke
+    EXPECT_GE(measurement_in(json, "walk_soft_fitness"), 0) << json;
+    EXPECT_GE(measurement_in(json, "fault_share_lf_j1_angle"), 0) << json;
+  });
+}
+
 }  // namespace
 }  // namespace ihu
