@@ -259,6 +259,16 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        "needs task walk (the task whose rules it measures as shares), not " + e.task().name(),
                        str(sh.soft_rules_weight()));
     }
+    require_range(file, at + "swing_credit_cap", sh.swing_credit_cap(), 0, 10000);
+    if (sh.swing_credit_cap() > 0 && !(sh.soft_rules_weight() > 0)) {
+      throw InputError(file, at + "swing_credit_cap",
+                       "needs soft_rules_weight > 0 (the whole episodes that measure each joint's swings)",
+                       std::to_string(sh.swing_credit_cap()));
+    }
+    if (sh.swing_credit_cap() > 0 && !(sh.ihu_credit_weight() > 0)) {
+      throw InputError(file, at + "swing_credit_cap", "needs ihu_credit_weight > 0 (it is a per-IHU credit)",
+                       std::to_string(sh.swing_credit_cap()));
+    }
     // the pose is what the closeness and the joint credits measure: needed unless neither counts
     const bool needs_pose = sh.weight() > 0 || (sh.ihu_credit_weight() > 0 && !lift_credit) || sh.has_pose();
     if (needs_pose) require_pose(file, at + "pose", robot, sh.pose());
@@ -671,6 +681,9 @@ void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> cr
     } else if (!c.relay_measurement.empty()) {
       part = 1.0 - r.measurement(c.relay_measurement, 1);
     }
+    if (!c.swing_measurement.empty()) {
+      part += std::fmin(r.measurement(c.swing_measurement, 0), c.swing_cap) / c.swing_cap;
+    }
     credit[i] += ihu_credit_weight * part;
   }
 }
@@ -745,6 +758,13 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         }
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {
           if (!joint.empty() && joint_names[k] == joint) credit.joint = static_cast<int>(k);
+        }
+        for (std::size_t k = 0; k < robot.devices.size() && c.swing_credit_cap() > 0 && !joint.empty(); ++k) {
+          const schema::Device& dev = robot.spec.device(static_cast<int>(k));
+          if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) {
+            credit.swing_measurement = "swings_" + robot.devices[k].name;
+            credit.swing_cap = c.swing_credit_cap();
+          }
         }
       }
       s.ihu_credit.push_back(credit);

@@ -107,6 +107,9 @@ struct FitnessShaping {
     // device without one, as a J2 sensor, counting 0)
     std::vector<int> blame_devices;
     std::vector<std::string> fault_measurements;
+    // swing_credit_cap: its joint's swings_<sensor>, up to swing_cap, beside the rest
+    std::string swing_measurement;
+    double swing_cap = 0;
   };
   double fitness_weight = 1;  // x the task's fitness
   double survival_weight = 0;  // x time_s / episode_s

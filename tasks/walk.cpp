@@ -53,6 +53,12 @@ Walk::Walk(const std::vector<DeviceInfo>& devices, uint32_t rules, uint32_t cont
       device_names_(names_of(devices)) {
   for (const int p : rules_.spec().front_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
   for (const int p : rules_.spec().back_paws) paw_names_[static_cast<std::size_t>(p)] = devices[static_cast<std::size_t>(p)].name;
+  if (run_to_end_) {
+    for (std::size_t i = 0; i < devices.size(); ++i) {
+      if (devices[i].kind == DeviceKind::kSensor && devices[i].type == schema::Device::JOINT_ANGLE)
+        swings_.push_back(Swing{static_cast<int>(i)});
+    }
+  }
 }
 
 void Walk::on_tick(const TickRecord& r) {
@@ -65,6 +71,25 @@ void Walk::on_tick(const TickRecord& r) {
   height_sum_m_ += r.z_m;
   forward_m_ = (r.x_m - start_x_) * std::cos(heading_) + (r.y_m - start_y_) * std::sin(heading_);
   rules_.observe(r.tick, r.devices);
+  for (Swing& w : swings_) {
+    const double a = r.devices[static_cast<std::size_t>(w.device)];
+    if (ticks_ == 1) {
+      w.extreme = a;  // the start, from which the first kSwingRad is measured
+      continue;
+    }
+    if (w.direction == 0) {
+      if (std::fabs(a - w.extreme) >= kSwingRad) {
+        w.direction = a > w.extreme ? 1 : -1;
+        w.extreme = a;
+      }
+    } else if ((a - w.extreme) * w.direction > 0) {
+      w.extreme = a;  // further the same way
+    } else if ((w.extreme - a) * w.direction >= kSwingRad) {
+      ++w.swings;     // turned back far enough
+      w.direction = -w.direction;
+      w.extreme = a;
+    }
+  }
 }
 
 TaskOutcome Walk::finish() {
@@ -108,6 +133,9 @@ TaskOutcome Walk::finish() {
       for (const int d : *group) {
         out.measurements.push_back({"fault_share_" + device_names_[static_cast<std::size_t>(d)], rules_.fault_share(d)});
       }
+    }
+    for (const Swing& w : swings_) {
+      out.measurements.push_back({"swings_" + device_names_[static_cast<std::size_t>(w.device)], static_cast<double>(w.swings)});
     }
   }
   return out;

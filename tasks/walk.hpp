@@ -15,6 +15,8 @@
 //   walk_soft_fitness = height x distance x the product over the rules that are on of
 //                       (1 - the share of the episode the rule was broken in)
 //   fault_share_<device>: each J1 and J3 sensor's and each paw's part in the breaks
+//   swings_<sensor>: each joint-angle sensor's reversals, a turn back after the joint moved at
+//                    least kSwingRad one way and then kSwingRad the other (2 per oscillation)
 
 #include <cstdint>
 
@@ -24,6 +26,8 @@
 namespace ihu::tasks {
 
 inline constexpr const char* kWalk = "walk";
+// How far a joint must move each way for a reversal to count as a swing (2 servo steps of 0.05)
+inline constexpr double kSwingRad = 0.1;
 
 // The rules' devices by role; throws std::invalid_argument naming the missing role.
 WalkRuleSpec walk_rule_spec(const std::vector<DeviceInfo>& devices);
@@ -44,6 +48,15 @@ class Walk : public Task {
  private:
   WalkRules rules_;
   bool run_to_end_ = false;
+  // per joint-angle sensor (run_to_end): the extreme reached in the present direction (+1, -1;
+  // 0 before the joint first moved kSwingRad from its start) and the swings so far
+  struct Swing {
+    int device = -1;
+    double extreme = 0;
+    int direction = 0;
+    int swings = 0;
+  };
+  std::vector<Swing> swings_;
   std::vector<std::string> paw_names_;  // by device index (empty for other devices)
   std::vector<std::string> device_names_;
   uint32_t ticks_ = 0;

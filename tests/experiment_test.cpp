@@ -499,6 +499,26 @@ TEST(ExperimentTest, SoftRulesRunEveryEpisodeToItsEndAndBlameALegByItsFaultShare
     k.mutable_task()->mutable_shaping()->set_ihu_credit_weight(0);
   });
   EXPECT_NE(not_walk.find("task.shaping.soft_rules_weight: needs task walk"), std::string::npos) << not_walk;
+  // the swing credit: every actuator of a joint with an angle sensor is paid for its swings too
+  schema::Experiment swinging = e;
+  swinging.mutable_task()->mutable_shaping()->set_swing_credit_cap(10);
+  r.measurements.push_back({"swings_lf_j1_angle", 4});
+  r.measurements.push_back({"swings_rh_j2_angle", 25});  // past the cap
+  std::vector<double> with_swings(aibo.devices.size(), 0.0);
+  fitness_shaping(swinging, aibo)->add_ihu_credit(r, with_swings);
+  for (std::size_t i = 0; i < aibo.devices.size(); ++i) {
+    const std::string& name = aibo.devices[i].name;
+    const double swings = name == "lf_j1" ? 0.4 : name == "rh_j2" ? 1.0 : 0.0;
+    EXPECT_DOUBLE_EQ(with_swings[i], credit[i] + w * swings) << name;
+  }
+  EXPECT_NE(refusal([](schema::Experiment& k) { k.mutable_task()->mutable_shaping()->set_swing_credit_cap(-1); })
+                .find("task.shaping.swing_credit_cap"),
+            std::string::npos);
+  const std::string no_soft = refusal([](schema::Experiment& k) {
+    k.mutable_task()->mutable_shaping()->set_swing_credit_cap(10);
+    k.mutable_task()->mutable_shaping()->clear_soft_rules_weight();
+  });
+  EXPECT_NE(no_soft.find("task.shaping.swing_credit_cap: needs soft_rules_weight > 0"), std::string::npos) << no_soft;
   // without soft rules the episodes end at their first break
   schema::Experiment hard = e;
   hard.mutable_task()->mutable_shaping()->clear_soft_rules_weight();

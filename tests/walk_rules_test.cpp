@@ -356,6 +356,22 @@ TEST(WalkTaskTest, JudgedOverTheWholeEpisodeTheRulesBecomeSharesOfIt) {
   EXPECT_EQ(measurement(out_default, "fault_share_lf_paw"), -1.0);
 }
 
+TEST(WalkTaskTest, AJointsSwingsAreItsReversalsAfterATenthOfARadianEachWay) {
+  // lf_j1 from -0.087: +0.087 (not yet a move), +0.107 (moving up), on to 0.05, back 0.09 (not
+  // yet), back 0.11 (a swing), on down, up 0.11 (a second swing); lf_j3 jitters by 0.05 (none)
+  const std::vector<double> j1 = {-0.087, 0.0, 0.02, 0.05, -0.04, -0.06, -0.1, 0.01, 0.0};
+  std::vector<std::vector<double>> trace;
+  for (std::size_t t = 0; t < j1.size(); ++t) trace.push_back(pose(1, 1, 1, 1, j1[t], t % 2 ? 0.574 : 0.524));
+  for (bool run_to_end : {true, false}) {
+    auto walk = make_task(kWalk, devices(), kAllWalkRules, 1, run_to_end);
+    for (uint32_t t = 0; t < trace.size(); ++t) walk->on_tick(tick(t, 0.0, 0.0, 0.14, 0.0, trace[t]));
+    const TaskOutcome out = walk->finish();
+    EXPECT_EQ(measurement(out, "swings_lf_j1"), run_to_end ? 2.0 : -1.0);  // only judged whole
+    EXPECT_EQ(measurement(out, "swings_lf_j3"), run_to_end ? 0.0 : -1.0);
+    EXPECT_EQ(measurement(out, "swings_lf_paw"), -1.0);  // not a joint
+  }
+}
+
 TEST(WalkTaskTest, ARobotWithoutTheRolesIsRefusedNamingTheRole) {
   std::vector<DeviceInfo> list = devices();
   list[4].role = list[5].role = 0;
