@@ -165,6 +165,7 @@ ihu_stop_children() {
   # during the run)
   if [ $killed -eq 1 ] || [ "$IHU_RESTARTS" -gt 0 ]; then
     ihu_clean_stale_shm
+    IHU_RESTARTS=0  # cleaned: a second stop (the EXIT trap after INT's) need not scan again
   fi
 }
 
