@@ -22,11 +22,44 @@
 #include "evolver_node/svg_plot.hpp"
 #include "society/exact_text.hpp"
 #include "society/input_error.hpp"
+#include "society/shutdown_signal.hpp"
 #include "society/text_proto.hpp"
 #include "tasks/task.hpp"
 
 namespace ihu::evolver {
 namespace {
+
+// An evolver's DDS participant and its farm, once `count` complete societies have joined.
+// Without security one wait of the farm's discovery timeout (60 s). With DDS-Security, Fast DDS
+// 2.9.1 sometimes leaves an authentication handshake with one of the society's processes
+// unfinished for good (docs/security.md: it resends on wrong state and never starts over), and
+// an evolver joining a 32-process society has 32 of them. A fresh participant has a fresh GUID
+// and so fresh handshakes with everyone: the same 60 s are spent as three attempts of 20 s,
+// each with a new participant.
+struct JoinedFarm {
+  std::unique_ptr<dds::DdsFabric> fabric;
+  std::unique_ptr<Farm> farm;
+};
+JoinedFarm join_dds_farm(const dds::DdsOptions& dds_options, const FarmOptions& farm_options, std::size_t count) {
+  const bool secure = !dds_options.secure_dir.empty();
+  const int attempts = secure ? 3 : 1;
+  for (int attempt = 1;; ++attempt) {
+    JoinedFarm joined;
+    joined.fabric = std::make_unique<dds::DdsFabric>(dds_options);
+    joined.farm = std::make_unique<Farm>(*joined.fabric, farm_options);
+    try {
+      joined.farm->wait_for_societies(count, farm_options.discovery_timeout / attempts);
+      return joined;
+    } catch (const Stopped&) {
+      throw;
+    } catch (const std::runtime_error& error) {
+      if (attempt == attempts) throw;
+      std::clog << "farm: " << error.what() << "; with DDS-Security a handshake may be stuck "
+                << "(docs/security.md): trying again with a fresh participant (" << attempt + 1 << " of "
+                << attempts << ")" << std::endl;
+    }
+  }
+}
 
 // "x,y,yaw" -> three finite numbers, or InputError naming the flag.
 void parse_start(const std::string& text, EpisodeStart& episode) {
@@ -184,12 +217,13 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
         << engine_name(engine) << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool"), options.secure, "evolver"});
-    Farm farm(fabric, dds_farm_options(robot.name));
     out << "evolve: waiting for " << options.societies << " societ"
         << (options.societies == 1 ? "y" : "ies") << " of robot " << robot.name << " on DDS domain "
         << options.domain << ", pool " << options.pool << std::endl;
-    farm.wait_for_societies(options.societies);
+    JoinedFarm joined = join_dds_farm(
+        {options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool"), options.secure, "evolver"},
+        dds_farm_options(robot.name), static_cast<std::size_t>(options.societies));
+    Farm& farm = *joined.farm;
     FarmEvaluator evaluator(farm);
     summary = evolve(experiment, robot, evaluator, evo);
     const FarmCounters& c = farm.counters();
@@ -299,11 +333,11 @@ int run_evaluate(const EvaluateOptions& options, std::ostream& out) {
     mode = "inprocess-" + wiring + (engine == Engine::kBullet ? "" : std::string("-") + engine_name(engine));
     result = run_inprocess(recorder.get());
   } else {
-    dds::DdsFabric fabric({options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool"), options.secure, "evolver"});
-    Farm farm(fabric, dds_farm_options(champion.robot.name));
-    farm.wait_for_societies(1);
+    JoinedFarm joined = join_dds_farm(
+        {options.domain, {}, {}, "evaluate", parse_pool(options.pool, "--pool"), options.secure, "evolver"},
+        dds_farm_options(champion.robot.name), 1);
     mode = "dds";
-    result = farm.run({request}).front();
+    result = joined.farm->run({request}).front();
     if (recorder) {
       // a DDS society's links are not on the wire: the same episode in this process, which
       // the lockstep tick makes the same bit for bit (the digest says so)

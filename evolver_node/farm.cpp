@@ -77,8 +77,9 @@ void Farm::on_manifest(const Manifest& m) {
   }
 }
 
-void Farm::wait_for_societies(std::size_t count) {
-  const auto deadline = Clock::now() + options_.discovery_timeout;
+void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeout) {
+  if (timeout.count() <= 0) timeout = options_.discovery_timeout;
+  const auto deadline = Clock::now() + timeout;
   for (;;) {
     std::size_t ready = 0;
     // societies to open, and their manifests as they were: the map and the manifests change
@@ -124,7 +125,7 @@ void Farm::wait_for_societies(std::size_t count) {
     if (Clock::now() > deadline) {
       throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
                                options_.robot + " after " +
-                               std::to_string(options_.discovery_timeout.count() / 1000) +
+                               std::to_string(timeout.count() / 1000) +
                                " s (found " + std::to_string(ready) + ")");
     }
   }

@@ -67,8 +67,9 @@ class Farm {
   Farm(Fabric& fabric, FarmOptions options);
   ~Farm();
 
-  // Waits for `count` complete societies of the robot; throws std::runtime_error on timeout.
-  void wait_for_societies(std::size_t count);
+  // Waits for `count` complete societies of the robot, at most `timeout` (0: the options'
+  // discovery_timeout); throws std::runtime_error on timeout.
+  void wait_for_societies(std::size_t count, std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
 
   // Runs every request; result i answers request i. Throws std::runtime_error if no society
   // is left or an episode failed on the bridge.
