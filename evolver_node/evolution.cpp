@@ -432,16 +432,22 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       out << " + " << shaping->survival_weight << " x the share of the episode run";
     if (shaping->gait_weight > 0)
       out << " + " << shaping->gait_weight << " x the least-counted paw's share of " << shaping->gait_cap;
+    if (shaping->soft_rules_weight > 0)
+      out << " + " << shaping->soft_rules_weight
+          << " x the soft-rule fitness (episodes run to their end; the rules as shares of them)";
+    const schema::FitnessShaping& sh = experiment.task().shaping();
     if (shaping->ihu_credit_weight > 0)
       out << "; each IHU's neurons also get " << shaping->ihu_credit_weight
-          << (experiment.task().shaping().lift_credit_cap() > 0
+          << (sh.lift_credit_cap() > 0
                   ? " x its own part (a leg's actuator: its paw's " +
-                        std::string(experiment.task().shaping().lift_credit_counts() == schema::FitnessShaping::STEPS
-                                        ? "steps"
-                                        : "lifts") +
-                        " up to " +
-                        std::to_string(experiment.task().shaping().lift_credit_cap()) +
-                        ", over that; a sensor: 1 - relay error)"
+                        std::string(sh.lift_credit_counts() == schema::FitnessShaping::STEPS ? "steps" : "lifts") +
+                        " up to " + std::to_string(sh.lift_credit_cap()) + ", over that, " +
+                        (sh.soft_rules_weight() > 0 ? "less its joint's and paw's fault shares"
+                                                    : "less 1 for the break its joint or paw made") +
+                        (sh.swing_credit_cap() > 0
+                             ? ", plus its joint's swings up to " + std::to_string(sh.swing_credit_cap()) + ", over that"
+                             : std::string()) +
+                        "; a sensor: 1 - relay error)"
                   : std::string(" x its own part (joint term or 1 - relay error)"));
     out << "; the champion is judged on the task's fitness alone" << std::endl;
   }
