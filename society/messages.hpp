@@ -83,15 +83,13 @@ inline constexpr double kMinControlPeriod_s = 1e-4, kMaxControlPeriod_s = 1.0;
 inline constexpr int kMaxSubsteps = 10000;
 // The most weights a ChromosomePush carries (idl/society.idl: sequence<double, 8192>).
 inline constexpr int kMaxChromosomeWeights = 8192;
-// The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 128>).
-// The bridge reports 9 of its own, one per sensor (its relay error) and one more per CONTACT
-// and per JOINT_ANGLE sensor; the walk 9 of its own and up to 3 per paw and 1 per J1 and J3
-// sensor. robot_description's check keeps a robot's count within kMaxMeasurements:
-// kMeasurementsPerSensor per sensor and kFixedMeasurements for the rest.
-inline constexpr std::size_t kMaxMeasurements = 128;
+// The most measurements an EpisodeResult carries (idl/society.idl: sequence<Measurement, 256>).
+// The bridge reports 9 of its own and the walk 9; per sensor the bridge one (its relay error)
+// and one more for a CONTACT or JOINT_ANGLE sensor, the walk three more per paw (lifts, steps,
+// fault share) and two per joint angle (fault share, swings). robot_description refuses a
+// robot whose count, so reckoned (measurements_for), exceeds kMaxMeasurements.
+inline constexpr std::size_t kMaxMeasurements = 256;
 inline constexpr std::size_t kFixedMeasurements = 24;
-inline constexpr std::size_t kMeasurementsPerSensor = 4;
-inline constexpr std::size_t kMaxMeasuredSensors = (kMaxMeasurements - kFixedMeasurements) / kMeasurementsPerSensor;
 
 // How a simulating bridge integrates an episode (idl/experiment.proto PhysicsConfig, whose
 // defaults these are); a bridge to real hardware ignores it. The limits are what the evolver

@@ -399,13 +399,19 @@ RobotDescription load_robot_folder(const std::filesystem::path& robots_root,
     info.role = d.role();
     robot.devices.push_back(info);
   }
-  const auto measured = std::count_if(robot.devices.begin(), robot.devices.end(),
-                                      [](const DeviceInfo& d) { return d.kind == DeviceKind::kSensor; });
-  if (static_cast<std::size_t>(measured) > kMaxMeasuredSensors) {
+  // the measurements an episode result of this robot may carry (messages.hpp kMaxMeasurements)
+  std::size_t measured = kFixedMeasurements;
+  for (const DeviceInfo& d : robot.devices) {
+    if (d.kind != DeviceKind::kSensor) continue;
+    measured += 1;
+    if (d.type == schema::Device::CONTACT) measured += 4;
+    if (d.type == schema::Device::JOINT_ANGLE) measured += 3;
+  }
+  if (measured > kMaxMeasurements) {
     throw InputError(file, "device",
-                     "more sensors than the " + std::to_string(kMaxMeasuredSensors) +
-                         " whose measurements an episode result carries",
-                     std::to_string(measured));
+                     "more sensors than an episode result carries measurements for (" +
+                         std::to_string(measured) + " of at most " + std::to_string(kMaxMeasurements) + ")",
+                     std::to_string(robot.devices.size()) + " devices");
   }
 
   std::set<std::string> pose_names;

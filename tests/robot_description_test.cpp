@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "society/input_error.hpp"
+#include "society/messages.hpp"
 #include "test_support.hpp"
 
 namespace ihu {
@@ -143,7 +144,8 @@ TEST(RobotDescriptionTest, DuplicateDeviceNamesAreRefused) {
 }
 
 TEST(RobotDescriptionTest, NoMoreMeasuredSensorsThanAResultCarriesMeasurementsFor) {
-  // each JOINT_ANGLE sensor is one measurement of every episode result (64 at most)
+  // a JOINT_ANGLE sensor is up to 4 measurements of an episode result (its relay error, final
+  // angle, the walk's fault share and swings), beside kFixedMeasurements: 58 fit in 256
   const auto with_angles = [](int n) {
     std::string spec = kSpec;
     for (int i = 1; i < n; ++i) {
@@ -153,10 +155,13 @@ TEST(RobotDescriptionTest, NoMoreMeasuredSensorsThanAResultCarriesMeasurementsFo
     }
     return spec;
   };
-  EXPECT_EQ(load_error(with_angles(48)), "");
-  const std::string e = load_error(with_angles(49));
+  const int most = static_cast<int>((kMaxMeasurements - kFixedMeasurements) / 4);
+  EXPECT_EQ(most, 58);
+  EXPECT_EQ(load_error(with_angles(most)), "");
+  const std::string e = load_error(with_angles(most + 1));
   EXPECT_NE(e.find("device"), std::string::npos) << e;
-  EXPECT_NE(e.find("'49'"), std::string::npos) << e;
+  EXPECT_NE(e.find("(260 of at most 256)"), std::string::npos) << e;
+  EXPECT_NE(e.find("'60 devices'"), std::string::npos) << e;  // 59 angles and the motor
 }
 
 TEST(RobotDescriptionTest, CompliantContactsNeedBothPositiveFigures) {

@@ -96,7 +96,7 @@ TEST(TranslateTest, AnEpisodeStartCrossesTheWireWithEveryField) {
 
 }  // namespace
 TEST(TranslateTest, AResultCarriesAsManyMeasurementsAsTheBoundWithTheirFullNames) {
-  // the Aibo's soft-rule walk reports 73 measurements (docs/walk.md "Soft rules"); a result
+  // the Aibo's soft-rule walk reports 85 measurements (docs/walk.md "Soft rules"); a result
   // carries up to kMaxMeasurements, names up to the IDL's 48 characters
   EpisodeResult m;
   m.society = 2;
