@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The unit and in-process tests under AddressSanitizer + UndefinedBehaviorSanitizer
-# (build-asan/), and the serial executor's and the in-process society's (protocol_test) under
-# ThreadSanitizer (build-tsan/), each a build of its own with -DIHU_SANITIZE, of those tests'
-# targets only. Any report fails the test it is in.
+# (build-asan/), and the serial executor's, the in-process society's (protocol_test) and the
+# in-process farm's worker threads (in_process_workers_test) under ThreadSanitizer
+# (build-tsan/), each a build of its own with -DIHU_SANITIZE, of those tests' targets only.
+# Any report fails the test it is in.
 #   bench/sanitizers.sh [asan|tsan ...]     (default: both)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -13,10 +14,11 @@ kinds=("$@")
 # the tests of one process, and the programs they run
 asan_targets=(tests/network_test tests/quantisation_test tests/esp_test tests/cmaes_per_network_test
               tests/robot_description_test tests/experiment_test tests/walk_rules_test tests/gait_test
-              tests/champion_test tests/protocol_test tests/translate_test bin/fuzz_replay)
-asan_tests='^(Network|Quantisation|Esp|CmaesPerNetwork|RobotDescription|Experiment|WalkRules|WalkTask|Gait|Champion|Protocol|Translate|Fuzz)'
-tsan_targets=(tests/serial_executor_test tests/protocol_test)
-tsan_tests='^(SerialExecutor|Protocol)'
+              tests/champion_test tests/protocol_test tests/translate_test tests/in_process_workers_test
+              bin/fuzz_replay)
+asan_tests='^(Network|Quantisation|Esp|CmaesPerNetwork|RobotDescription|Experiment|WalkRules|WalkTask|Gait|Champion|Protocol|Translate|InProcessWorkers|Fuzz)'
+tsan_targets=(tests/serial_executor_test tests/protocol_test tests/in_process_workers_test)
+tsan_tests='^(SerialExecutor|Protocol|InProcessWorkers)'
 "$root/launch_scripts/bootstrap.sh"
 status=0
 for kind in "${kinds[@]}"; do

@@ -24,6 +24,7 @@ ihu_add_test(dds_profiles_test SOURCES dds_profiles_test.cpp LIBS ihu::dds fastr
 ihu_add_test(translate_test SOURCES translate_test.cpp LIBS ihu::dds ihu::dds_types)
 ihu_add_test(serial_executor_test SOURCES serial_executor_test.cpp LIBS ihu::dds)
 ihu_add_test(champion_test SOURCES champion_test.cpp LIBS ihu::composer)
+ihu_add_test(in_process_workers_test SOURCES in_process_workers_test.cpp LIBS ihu::composer)
 ihu_add_test(clone_test SOURCES clone_test.cpp LIBS ihu::society TIMEOUT 300)
 ihu_add_test(regulator_probe_test SOURCES regulator_probe_test.cpp LIBS ihu::society)
 ihu_add_test(posture_test SOURCES posture_test.cpp LIBS ihu::tasks)
