@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -40,13 +41,17 @@ struct JoinedFarm {
   std::unique_ptr<dds::DdsFabric> fabric;
   std::unique_ptr<Farm> farm;
 };
-JoinedFarm join_dds_farm(const dds::DdsOptions& dds_options, const FarmOptions& farm_options, std::size_t count) {
+// `waiting`: said once the first participant exists (a domain Fast DDS cannot open is refused
+// before it, in one line).
+JoinedFarm join_dds_farm(const dds::DdsOptions& dds_options, const FarmOptions& farm_options, std::size_t count,
+                         const std::function<void()>& waiting = {}) {
   const bool secure = !dds_options.secure_dir.empty();
   const int attempts = secure ? 3 : 1;
   for (int attempt = 1;; ++attempt) {
     JoinedFarm joined;
     joined.fabric = std::make_unique<dds::DdsFabric>(dds_options);
     joined.farm = std::make_unique<Farm>(*joined.fabric, farm_options);
+    if (attempt == 1 && waiting) waiting();
     try {
       joined.farm->wait_for_societies(count, farm_options.discovery_timeout / attempts);
       return joined;
@@ -217,12 +222,13 @@ int run_evolve(const EvolveOptions& options, std::ostream& out) {
         << engine_name(engine) << std::endl;
     summary = evolve(experiment, robot, evaluator, evo);
   } else {
-    out << "evolve: waiting for " << options.societies << " societ"
-        << (options.societies == 1 ? "y" : "ies") << " of robot " << robot.name << " on DDS domain "
-        << options.domain << ", pool " << options.pool << std::endl;
     JoinedFarm joined = join_dds_farm(
         {options.domain, {}, {}, "evolver", parse_pool(options.pool, "--pool"), options.secure, "evolver"},
-        dds_farm_options(robot.name), static_cast<std::size_t>(options.societies));
+        dds_farm_options(robot.name), static_cast<std::size_t>(options.societies), [&] {
+          out << "evolve: waiting for " << options.societies << " societ"
+              << (options.societies == 1 ? "y" : "ies") << " of robot " << robot.name << " on DDS domain "
+              << options.domain << ", pool " << options.pool << std::endl;
+        });
     Farm& farm = *joined.farm;
     FarmEvaluator evaluator(farm);
     summary = evolve(experiment, robot, evaluator, evo);
