@@ -688,6 +688,21 @@ void FitnessShaping::add_ihu_credit(const EpisodeResult& r, std::span<double> cr
   }
 }
 
+namespace {
+
+// The device index of the JOINT_ANGLE sensor on `joint` (the last one listed), -1 for none or
+// an empty joint name.
+int angle_sensor_of(const RobotDescription& robot, const std::string& joint) {
+  int found = -1;
+  for (std::size_t k = 0; k < robot.devices.size() && !joint.empty(); ++k) {
+    const schema::Device& dev = robot.spec.device(static_cast<int>(k));
+    if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) found = static_cast<int>(k);
+  }
+  return found;
+}
+
+}  // namespace
+
 std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
                                               const RobotDescription& robot) {
   if (!e.task().has_shaping()) return std::nullopt;
@@ -748,10 +763,7 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
           credit.lift_measurement = counted + robot.devices[static_cast<std::size_t>(paw)].name;
           credit.lift_cap = c.lift_credit_cap();
           credit.blame_devices.push_back(paw);
-          for (std::size_t k = 0; k < robot.devices.size(); ++k) {
-            const schema::Device& dev = robot.spec.device(static_cast<int>(k));
-            if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) credit.blame_devices.push_back(static_cast<int>(k));
-          }
+          if (const int sensor = angle_sensor_of(robot, joint); sensor >= 0) credit.blame_devices.push_back(sensor);
           for (const int d : credit.blame_devices) {
             credit.fault_measurements.push_back("fault_share_" + robot.devices[static_cast<std::size_t>(d)].name);
           }
@@ -759,12 +771,9 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {
           if (!joint.empty() && joint_names[k] == joint) credit.joint = static_cast<int>(k);
         }
-        for (std::size_t k = 0; k < robot.devices.size() && c.swing_credit_cap() > 0 && !joint.empty(); ++k) {
-          const schema::Device& dev = robot.spec.device(static_cast<int>(k));
-          if (dev.type() == schema::Device::JOINT_ANGLE && dev.joint() == joint) {
-            credit.swing_measurement = "swings_" + robot.devices[k].name;
-            credit.swing_cap = c.swing_credit_cap();
-          }
+        if (const int sensor = angle_sensor_of(robot, joint); c.swing_credit_cap() > 0 && sensor >= 0) {
+          credit.swing_measurement = "swings_" + robot.devices[static_cast<std::size_t>(sensor)].name;
+          credit.swing_cap = c.swing_credit_cap();
         }
       }
       s.ihu_credit.push_back(credit);
