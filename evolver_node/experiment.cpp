@@ -300,11 +300,24 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                            " credits whole trials, not an IHU's part of one)",
                        str(sh.ihu_credit_weight()));
     }
-    if (e.task().has_start_schedule() || e.task().rule_switch_size() > 0) {
+    if (e.task().has_start_schedule()) {
       throw InputError(file, at + "pose",
-                       "set beside task.start_schedule or task.rule_switch (one way of helping the "
-                       "search per run)",
+                       "set beside task.start_schedule (one way of helping the search per run)",
                        sh.pose());
+    }
+    // Beside the paper's rule schedule, the credits that judge an episode under the rules that
+    // are on (the task's weight, survival, lifts or steps, relays) are allowed; a pose's
+    // closeness is a second target, and soft rules judge every rule whether on or not.
+    if (e.task().rule_switch_size() > 0 && needs_pose) {
+      throw InputError(file, at + "pose",
+                       "set beside task.rule_switch (one way of helping the search per run; the "
+                       "credits without a pose are allowed)",
+                       sh.pose());
+    }
+    if (e.task().rule_switch_size() > 0 && sh.soft_rules_weight() > 0) {
+      throw InputError(file, at + "soft_rules_weight",
+                       "set beside task.rule_switch (soft rules judge every rule, switched on or not)",
+                       str(sh.soft_rules_weight()));
     }
     if (needs_pose && fitness_shaping(e, robot)->joints.empty()) {
       throw InputError(file, at + "pose",

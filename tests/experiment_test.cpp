@@ -553,6 +553,51 @@ TEST(ExperimentTest, RuleSwitchesTurnTheWalkRulesOnInTheirOrder) {
   EXPECT_EQ(rules_on(Loaded{}.experiment, 0), 0u);
 }
 
+// the paper's rule schedule beside the per-IHU credits: the credits judge an episode under the
+// rules that are on; a pose's closeness or soft rules beside the schedule are refused
+TEST(ExperimentTest, TheRuleScheduleRunsBesideCreditsWithoutAPose) {
+  const auto robots = testing::source_dir() / "robots";
+  const schema::Experiment e = load_experiment(
+      testing::source_dir() / "experiments/aibo_walk_cmaes_per_ihu_schedule.pbtxt", robots);
+  const RobotDescription aibo = load_robot(robots, e.robot());
+  ASSERT_EQ(e.task().rule_switch_size(), 3);
+  EXPECT_EQ(rules_on(e, 0), 0b0001u);
+  const auto starts = episode_starts(e, aibo);
+  EXPECT_EQ(starts.front().rules, 1u);
+  EXPECT_FALSE(starts.front().run_to_end);
+  const auto shaping = fitness_shaping(e, aibo);
+  ASSERT_TRUE(shaping);
+  // a front leg's J1 actuator: its paw's steps, less 1 when its own joint broke a rule that is on
+  EpisodeResult r;
+  r.fitness = 0;
+  r.measurements = {{"steps_lf_paw", 5}, {"broken_device", -1}};
+  std::vector<double> kept(aibo.devices.size(), 0.0), broke(aibo.devices.size(), 0.0);
+  shaping->add_ihu_credit(r, kept);
+  int lf_j1 = -1, lf_j1_sensor = -1;
+  for (std::size_t k = 0; k < aibo.devices.size(); ++k) {
+    const schema::Device& dev = aibo.spec.device(static_cast<int>(k));
+    if (dev.joint() != "lf_j1") continue;
+    (dev.type() == schema::Device::JOINT_ANGLE ? lf_j1_sensor : lf_j1) = static_cast<int>(k);
+  }
+  ASSERT_GE(lf_j1, 0);
+  ASSERT_GE(lf_j1_sensor, 0);
+  EXPECT_DOUBLE_EQ(kept[static_cast<std::size_t>(lf_j1)], 4 * 0.5);
+  r.measurements[1].value = lf_j1_sensor;
+  shaping->add_ihu_credit(r, broke);
+  EXPECT_DOUBLE_EQ(broke[static_cast<std::size_t>(lf_j1)], 4 * (0.5 - 1));
+
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
+  EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_pose("stand");
+            }).find("task.shaping.pose: set beside task.rule_switch"),
+            std::string::npos);
+  EXPECT_NE(refusal([](schema::Experiment& k) {
+              k.mutable_task()->mutable_shaping()->set_soft_rules_weight(1);
+            }).find("task.shaping.soft_rules_weight: set beside task.rule_switch"),
+            std::string::npos);
+}
+
 TEST(ExperimentTest, NetworksLargerThanAChromosomeMessageAreRefused) {
   const auto robots = testing::source_dir() / "robots";
   RobotDescription big = load_robot(robots, "aibo_ers7");
