@@ -5,13 +5,15 @@
 // be fitted to get the robot up, the stand-up is expressible and the optimiser's failure is
 // the search's.
 //   clone_society [--experiment experiments/aibo_stand_up.pbtxt] [--out FILE.pbtxt]
-//                 [--dagger 10] [--epochs 3000] [--seed 1]
+//                 [--dagger 10] [--epochs 3000] [--seed 1] [--reflex]
 // The demonstration, by the experiment's task: for the stand-up, every servo stepping straight
 // toward Sony's stand angles from the experiment's start (the scripted stand-up of
 // tests/aibo_model_test.cpp, one command step per tick); for the walk, the rule-keeping crawl of
 // docs/walk.md on the experiment's robot (bench/scripted_motion.hpp CrawlScript: the 12.5 mm/s
 // crawl on raw paw switches, or the 26.8 mm/s one where the experiment debounces them over 2
-// ticks), judged under all four rules; each for the experiment's episode. What each IHU hears at tick t is what it would hear in
+// ticks), judged under all four rules; or with --reflex the reflex crawl (scripted_motion.hpp
+// ReflexCrawl), whose every command is a function of the sensors, so that DAgger's labels of the
+// states a cloned society visits are the crawl's own; each for the experiment's episode. What each IHU hears at tick t is what it would hear in
 // the society if every IHU had said at t-1 what the script makes it say: an actuator IHU the
 // level of its scripted command (0, 0.5, 1), a sensor IHU its quantised reading; a sensor IHU
 // hears its own reading in its own slot. Each network (the experiment's: 31 inputs, 8 logistic
@@ -91,7 +93,12 @@ std::vector<double> scripted_outputs(const ihu::RobotDescription& robot, const s
 // actuator reads its target), so that a state a cloned society visits can be labelled too.
 class Expert {
  public:
-  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e) : robot_(robot) {
+  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e, bool reflex) : robot_(robot) {
+    if (e.task().name() == "walk" && reflex) {
+      reflex_ = std::make_unique<ihu::scripted::ReflexCrawl>(robot, ihu::scripted::Reflex{});
+      what_ = "the reflex crawl of docs/walk.md (no clock: every command from the sensors)";
+      return;
+    }
     if (e.task().name() == "walk") {
       // docs/walk.md's rule-keeping crawl for the experiment's paw switches
       ihu::scripted::Crawl c = e.task().contact_debounce_ticks() == 1 ? ihu::scripted::raw_switch_crawl()
@@ -112,6 +119,11 @@ class Expert {
     what_ = "every servo stepping toward Sony's stand";
   }
   std::vector<int> commands(int t, const std::vector<double>& raw) const {
+    if (reflex_) {
+      std::vector<int> c;
+      reflex_->commands(raw, c);
+      return c;
+    }
     if (!crawl_) return script_commands(robot_, stand_, raw);
     std::vector<double> goals;
     std::vector<int> c;
@@ -125,6 +137,7 @@ class Expert {
   const ihu::RobotDescription& robot_;
   std::vector<double> stand_;
   std::unique_ptr<ihu::scripted::CrawlScript> crawl_;
+  std::unique_ptr<ihu::scripted::ReflexCrawl> reflex_;
   std::string what_;
 };
 
@@ -281,6 +294,8 @@ int main(int argc, char** argv) {
   cli.add_option("--dagger", dagger, "DAgger rounds after the first fit")->check(CLI::Range(0, 1000));
   cli.add_option("--epochs", epochs, "Adam epochs per fit")->check(CLI::Range(1, 1000000));
   cli.add_option("--seed", seed, "the networks' initial weights")->check(ihu::kNonNegativeInteger);
+  bool reflex = false;
+  cli.add_flag("--reflex", reflex, "walk: clone the reflex crawl (no clock) instead of the clocked one");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& bad) {
@@ -301,7 +316,11 @@ int main(int argc, char** argv) {
     const ihu::physics::Placement placement = ihu::physics::placement_for(robot, start);
     const ihu::physics::WorldSettings settings{start.control_period_s, start.substeps, start.physics};
     const std::size_t n = robot.devices.size();
-    const Expert expert(robot, experiment);
+    if (reflex && experiment.task().name() != "walk") {
+      throw ihu::InputError(experiment_file.string(), "task.name", "--reflex clones a crawl: needs the walk",
+                            experiment.task().name());
+    }
+    const Expert expert(robot, experiment, reflex);
     // the society's own verdict on a set of networks: the bridge, 31 IhuUnits and the farm
     ihu::InProcessBus bus;
     ihu::evolver::InProcessSociety society(bus, robot, ihu::parse_wiring(experiment.wiring(), "wiring"), 0);

@@ -257,13 +257,7 @@ void crawl_commands(const std::vector<double>& goals, const std::vector<double>&
 
 CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
                        const Crawl& c, double seconds, const physics::WorldSettings& settings, bool trace) {
-  physics::World world = stand_world(robot, model, settings);
   const auto& devices = robot.devices;
-  std::vector<std::string> names;
-  for (const auto& d : devices) names.push_back(d.name);
-  auto spec = tasks::walk_rule_spec(devices);
-  spec.paw_debounce_ticks = c.paw_debounce_ticks;
-  tasks::WalkRules rules(spec, names, tasks::kAllWalkRules);
   std::vector<double> target(devices.size(), 0.0);
   for (std::size_t i = 0; i < devices.size(); ++i) {
     for (const auto& j : robot.pose("stand").joint()) {
@@ -275,6 +269,24 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
   }
   const CrawlScript script(robot, c, settings.control_period_s);
   std::vector<double> goal;
+  const Policy clock = [&](int t, const std::vector<double>&, std::vector<int>& commands) {
+    script.goals(t, goal);
+    crawl_commands(goal, target, commands);
+    for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
+  };
+  return run_policy(robot, model, clock, c.paw_debounce_ticks, seconds, settings, trace);
+}
+
+CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+                        const Policy& policy, int paw_debounce_ticks, double seconds,
+                        const physics::WorldSettings& settings, bool trace) {
+  physics::World world = stand_world(robot, model, settings);
+  const auto& devices = robot.devices;
+  std::vector<std::string> names;
+  for (const auto& d : devices) names.push_back(d.name);
+  auto spec = tasks::walk_rule_spec(devices);
+  spec.paw_debounce_ticks = paw_debounce_ticks;
+  tasks::WalkRules rules(spec, names, tasks::kAllWalkRules);
   std::vector<int> commands(devices.size(), 0);
   std::vector<double> raw;
   std::vector<std::array<double, 3>> centres;
@@ -282,9 +294,9 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
   double x0 = 0, y0 = 0, yaw0 = 0, height = 0;
   CrawlOutcome out;
   for (int t = 0; t < ticks && !rules.broken(); ++t) {
-    script.goals(t, goal);
-    crawl_commands(goal, target, commands);
-    for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
+    world.read_devices(raw);
+    commands.assign(devices.size(), 0);
+    policy(t, raw, commands);
     for (int command : commands) out.steps += static_cast<std::size_t>(std::abs(command));
     world.command(commands);
     world.step();
@@ -316,11 +328,15 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
       }
       // the centre of mass in the trunk's heading frame, relative to the trunk origin
       const double dx = com[0] - b.x_m, dy = com[1] - b.y_m;
-      std::printf("  z %.4f roll %+.4f pitch %+.4f  com %+.1f %+.1f mm, margin %+.1f mm\n", b.z_m,
-                  b.roll_rad, b.pitch_rad,
+      std::printf("  z %.4f roll %+.4f pitch %+.4f  com %+.1f %+.1f mm, margin %+.1f mm  cmd",
+                  b.z_m, b.roll_rad, b.pitch_rad,
                   1e3 * (dx * std::cos(b.yaw_rad) + dy * std::sin(b.yaw_rad)),
                   1e3 * (-dx * std::sin(b.yaw_rad) + dy * std::cos(b.yaw_rad)),
                   1e3 * support_margin(support, com));
+      for (std::size_t i = 0; i < devices.size(); ++i) {
+        if (devices[i].kind == DeviceKind::kActuator) std::printf(" %+d", commands[i]);
+      }
+      std::printf("\n");
     }
     height += b.z_m;
     out.forward_m = (b.x_m - x0) * std::cos(yaw0) + (b.y_m - y0) * std::sin(yaw0);
@@ -329,9 +345,115 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
   }
   out.broken = rules.broken();
   out.lifts = rules.lifts().size();
+  for (const int paw : rules.lifts()) {
+    for (std::size_t p = 0; p < 4; ++p) {
+      if (robot.device_index(kPaws[p]) == paw) ++out.paw_lifts[p];
+    }
+  }
   return out;
 }
 
+ReflexCrawl::ReflexCrawl(const RobotDescription& robot, const Reflex& r) : r_(r), devices_(robot.devices.size()) {
+  for (const std::string leg : {"lf", "rh", "rf", "lh"}) {
+    Leg l;
+    for (int k = 0; k < 3; ++k) {
+      const std::string joint = leg + "_j" + std::to_string(k + 1);
+      l.actuator[static_cast<std::size_t>(k)] = robot.device_index(joint);
+      l.sensor[static_cast<std::size_t>(k)] = robot.device_index(joint + "_angle");
+      if (l.actuator[static_cast<std::size_t>(k)] < 0 || l.sensor[static_cast<std::size_t>(k)] < 0) {
+        throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + joint + " or " + joint +
+                                 "_angle");
+      }
+    }
+    l.paw = robot.device_index(leg + "_paw");
+    if (l.paw < 0) throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + leg + "_paw");
+    l.front = leg[1] == 'f';
+    l.left = leg[0] == 'l';
+    legs_.push_back(l);
+  }
+}
+
+double ReflexCrawl::progress(const Leg& leg, const std::vector<double>& raw) const {
+  const double j1 = raw[static_cast<std::size_t>(leg.sensor[0])];
+  return leg.front ? (j1 - r_.front_back) / (r_.front_front - r_.front_back)
+                   : (j1 - r_.rear_back) / (r_.rear_front - r_.rear_back);
+}
+
+void ReflexCrawl::commands(const std::vector<double>& raw, std::vector<int>& out) const {
+  out.assign(devices_, 0);
+  const auto angle = [&](const Leg& l, int k) { return raw[static_cast<std::size_t>(l.sensor[static_cast<std::size_t>(k)])]; };
+  const auto set = [&](const Leg& l, int k, int c) { out[static_cast<std::size_t>(l.actuator[static_cast<std::size_t>(k)])] = c; };
+  // one step toward `goal` unless within 0.04 rad: a band wider than a step, so that a servo
+  // whose angle sags under load behind its target settles instead of dithering
+  const auto toward = [&](const Leg& l, int k, double goal) {
+    const double a = angle(l, k);
+    set(l, k, a < goal - 0.04 ? 1 : a > goal + 0.04 ? -1 : 0);
+  };
+  const double tolerance = 0.5 * 0.05 / (r_.front_front - r_.front_back);  // half a step of u
+  const auto forward = [](const Leg& l) { return l.front ? 1 : -1; };       // J1's sign toward u = 1
+  // the swinging leg: the most bent knee past the stance's band (a knee within it is straight)
+  // kReach: how far past the stand a knee may straighten to reach the floor (0.12 rad keeps it
+  // 0.05 rad inside rule 2's J3 range, which starts at 0.349)
+  constexpr double kBand = 0.06, kReach = 0.12;
+  int swinging = -1;
+  double most = kStandJ3 + kBand;
+  for (std::size_t k = 0; k < legs_.size(); ++k) {
+    if (angle(legs_[k], 2) > most) {
+      most = angle(legs_[k], 2);
+      swinging = static_cast<int>(k);
+    }
+  }
+  if (swinging >= 0) {
+    const Leg& s = legs_[static_cast<std::size_t>(swinging)];
+    double ahead = 0;
+    for (std::size_t k = 0; k < legs_.size(); ++k) {
+      if (static_cast<int>(k) != swinging) ahead = std::max(ahead, progress(legs_[k], raw));
+    }
+    const double end = std::min(1.0, ahead + 0.25);
+    if (progress(s, raw) < end - tolerance) {
+      toward(s, 2, kStandJ3 + r_.lift);
+      if (angle(s, 2) > kStandJ3 + 0.75 * r_.lift) set(s, 0, forward(s));
+    } else {
+      set(s, 2, -1);
+    }
+    return;
+  }
+  // the next leg to swing: the one after the most forward leg in the sequence (of legs within
+  // `tie` of the most forward u, the last in the sequence's order)
+  double most_u = -1e9;
+  for (const Leg& l : legs_) most_u = std::max(most_u, progress(l, raw));
+  std::size_t ahead = legs_.size() - 1;
+  while (progress(legs_[ahead], raw) < most_u - r_.tie) --ahead;
+  const std::size_t next = (ahead + 1) % legs_.size();
+  const bool left_next = legs_[next].left;
+  const bool next_at_back = progress(legs_[next], raw) <= tolerance;
+  // a paw still up after its swing reaches down: the knee straightens past the stand until the
+  // paw touches (the next leg, at the back of its stride, is lifting instead)
+  bool down = true;
+  for (std::size_t k = 0; k < legs_.size(); ++k) {
+    const Leg& l = legs_[k];
+    if (raw[static_cast<std::size_t>(l.paw)] >= 0.5 || (k == next && next_at_back)) continue;
+    down = false;
+    if (angle(l, 2) > kStandJ3 - kReach) {
+      set(l, 2, -1);
+    } else {  // the knee at its limit: J1 swings the leg toward the vertical of the stand
+      toward(l, 0, kStandJ1);
+    }
+  }
+  if (!down) return;
+  bool swayed = true;
+  for (const Leg& l : legs_) {
+    const double j2 = kStandJ2 + (l.left == left_next ? r_.sway : -r_.sway);
+    toward(l, 1, j2);
+    if (std::fabs(angle(l, 1) - j2) > kBand) swayed = false;
+  }
+  if (!swayed) return;
+  if (next_at_back) {
+    set(legs_[next], 2, 1);
+    return;
+  }
+  for (const Leg& l : legs_) set(l, 0, -forward(l));
+}
 
 std::vector<Crawl> joint_ramp_scan(const Crawl& c) {
   std::vector<Crawl> grid;

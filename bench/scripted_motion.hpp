@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -128,6 +129,7 @@ struct CrawlOutcome {
   double forward_m = 0, seconds = 0, mean_height_m = 0;
   std::optional<tasks::RuleBreak> broken;
   std::size_t lifts = 0;
+  std::array<std::size_t, 4> paw_lifts{};  // each paw's (kPaws order), on the rules' switches
   std::size_t steps = 0;  // servo steps commanded (0.05 rad each)
 };
 
@@ -153,6 +155,59 @@ Crawl debounced_crawl();
 // One command step toward each goal: +1 / -1 where the target is more than 0.025 rad (half
 // the Aibo's step) below / above it, else 0; 0 where the goal is NaN.
 void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands);
+
+// A reflex crawl: a crawl whose every command is a function of what the society hears at that
+// tick (the joint-angle sensors and paw switches), with no clock, so that a cloned society can
+// be taught it in every state it visits (bench/clone_society.cpp --reflex). Each leg's progress
+// u is its J1 between the back of its stride (0) and the front (1). The legs take turns:
+// - a leg whose knee (J3) is bent more than 0.06 rad past the stand's swings: the knee
+//   bends to `lift`, then J1 steps forward to u = min(1, the most forward other leg's u +
+//   1/4) and the knee straightens; the other legs hold;
+// - a paw still up after its swing reaches down: its knee straightens up to 0.12 rad past the
+//   stand's, then its J1 steps toward the stand's (the leg toward the vertical); the others hold;
+// - else, once every paw is down and the J2s have swayed the trunk away
+//   from the side of the next leg (the one after the most forward leg in the order LF, RH, RF,
+//   LH; of legs within `tie` of the most forward u, the last in that order): if the next leg is
+//   at u <= 0 its knee starts to bend (its swing), otherwise every J1 steps back one step (the
+//   trunk advances on four paws).
+// So a front lift is always followed by a hind one (rule 4), from the stand on: there the legs
+// swing up to u = 1/4, 1/2, 3/4, 1 in turn, and from then on each swing follows a quarter
+// stride of the trunk.
+struct Reflex {
+  // the fastest of crawl_bench --reflex --scan's on the compliant, interpolated Aibo (17.3 mm/s,
+  // every rule kept for 20 s on switches debounced over 2 ticks; docs/walk.md): strides about
+  // Sony's stand (J1 -0.087 rad), where a paw is lowest
+  double front_back = -0.3, front_front = 0.0;  // front J1 at u = 0, u = 1
+  double rear_back = 0.03, rear_front = -0.2;   // rear J1 at u = 0, u = 1
+  double lift = 0.2;                            // knee bend in swing (rad)
+  double sway = 0;                              // J2 (rad) away from the next swing's side
+  double tie = 0.1;  // legs within this much u of the most forward count as tied
+};
+
+class ReflexCrawl {
+ public:
+  ReflexCrawl(const RobotDescription& robot, const Reflex& r);
+  // every actuator's command (-1, 0, +1) from the devices' readings (only the sensors' are used)
+  void commands(const std::vector<double>& raw, std::vector<int>& out) const;
+
+ private:
+  struct Leg {
+    std::array<int, 3> actuator{}, sensor{};  // J1, J2, J3
+    int paw = -1;
+    bool front = false, left = false;
+  };
+  double progress(const Leg& leg, const std::vector<double>& raw) const;
+  Reflex r_;
+  std::vector<Leg> legs_;  // LF, RH, RF, LH
+  std::size_t devices_ = 0;
+};
+
+// Runs `policy` (tick, every device's reading at its start, commands out) from Sony's stand for
+// `seconds`, judged by the walk's four rules on switches debounced over `paw_debounce_ticks`.
+using Policy = std::function<void(int, const std::vector<double>&, std::vector<int>&)>;
+CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+                        const Policy& policy, int paw_debounce_ticks, double seconds,
+                        const physics::WorldSettings& settings, bool trace = false);
 
 // One crawl from Sony's stand for `seconds`, judged by the walk's four rules (it stops at the
 // first broken one); `trace` prints every tick's paws, height, tilt and support margin.

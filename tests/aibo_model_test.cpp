@@ -483,5 +483,49 @@ TEST(AiboModel, ScriptedStandUpFromLying) {
   }
 }
 
+// The reflex crawl (bench/scripted_motion.hpp ReflexCrawl, docs/walk.md "A crawl without a
+// clock"): its commands come from the sensors alone, its swings follow the lateral sequence, and
+// on the compliant, interpolated Aibo it keeps every rule for 20 s on switches debounced over 2
+// ticks (0.346 m measured).
+TEST(AiboModel, AReflexCrawlKeepsTheRulesWithoutAClock) {
+  const RobotDescription robot = load_robot(default_robots_root(), "aibo_ers7_soft_paws_interpolated");
+  const auto model = build_robot_model(robot);
+  const scripted::ReflexCrawl crawl(robot, scripted::Reflex{});
+  std::vector<std::string> swings;  // the leg of each swing's start (its knee's first bend)
+  bool sensors_only = true;
+  const scripted::Policy policy = [&](int, const std::vector<double>& raw, std::vector<int>& commands) {
+    crawl.commands(raw, commands);
+    std::vector<double> moved = raw;  // the actuators' readings (their targets) changed
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      if (robot.devices[i].kind == DeviceKind::kActuator) moved[i] += 0.3;
+    }
+    std::vector<int> again;
+    crawl.commands(moved, again);
+    sensors_only = sensors_only && again == commands;
+    for (const std::string leg : {"lf", "rh", "rf", "lh"}) {
+      const double knee = raw[static_cast<std::size_t>(robot.device_index(leg + "_j3_angle"))];
+      if (commands[static_cast<std::size_t>(robot.device_index(leg + "_j3"))] == 1 && knee < 0.5236 + 0.06 &&
+          (swings.empty() || swings.back() != leg)) {
+        swings.push_back(leg);
+      }
+    }
+  };
+  const scripted::CrawlOutcome o = scripted::run_policy(robot, model, policy, 2, 20.0, kSettings);
+  std::printf("reflex crawl: %.3f m in %.2f s, lifts lf %zu rf %zu lh %zu rh %zu, %zu swings\n", o.forward_m,
+              o.seconds, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2], o.paw_lifts[3], swings.size());
+  EXPECT_TRUE(sensors_only);
+  EXPECT_FALSE(o.broken) << o.broken->reason;
+  EXPECT_GT(o.forward_m, 0.3);
+  EXPECT_GE(o.paw_lifts[2], 10u);
+  EXPECT_GE(o.paw_lifts[3], 10u);
+  // every swing is the one after the previous in LF, RH, RF, LH
+  ASSERT_GE(swings.size(), 20u);
+  const std::vector<std::string> order = {"lf", "rh", "rf", "lh"};
+  for (std::size_t k = 1; k < swings.size(); ++k) {
+    const auto at = std::find(order.begin(), order.end(), swings[k - 1]) - order.begin();
+    EXPECT_EQ(swings[k], order[static_cast<std::size_t>((at + 1) % 4)]) << "swing " << k;
+  }
+}
+
 }  // namespace
 }  // namespace ihu::physics
