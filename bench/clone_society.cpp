@@ -11,7 +11,7 @@
 // tests/aibo_model_test.cpp, one command step per tick); for the walk, the rule-keeping crawl of
 // docs/walk.md on the experiment's robot (bench/scripted_motion.hpp CrawlScript: the 12.5 mm/s
 // crawl on raw paw switches, or the 26.8 mm/s one where the experiment debounces them over 2
-// ticks), judged under all four rules; or with --reflex the reflex crawl (scripted_motion.hpp
+// ticks, or on a robot with interpolated servos the 16.1 mm/s one that lifts every paw), judged under all four rules; or with --reflex the reflex crawl (scripted_motion.hpp
 // ReflexCrawl), whose every command is a function of the sensors, so that DAgger's labels of the
 // states a cloned society visits are the crawl's own; each for the experiment's episode. What each IHU hears at tick t is what it would hear in
 // the society if every IHU had said at t-1 what the script makes it say: an actuator IHU the
@@ -101,8 +101,9 @@ class Expert {
     }
     if (e.task().name() == "walk") {
       // docs/walk.md's rule-keeping crawl for the experiment's paw switches
-      ihu::scripted::Crawl c = e.task().contact_debounce_ticks() == 1 ? ihu::scripted::raw_switch_crawl()
-                                                                       : ihu::scripted::debounced_crawl();
+      ihu::scripted::Crawl c = e.task().contact_debounce_ticks() <= 1 ? ihu::scripted::raw_switch_crawl()
+                               : robot.spec.servo_model().interpolate_targets() ? ihu::scripted::interpolated_crawl()
+                                                                                : ihu::scripted::debounced_crawl();
       c.paw_debounce_ticks = e.task().contact_debounce_ticks();
       crawl_ = std::make_unique<ihu::scripted::CrawlScript>(robot, c, e.control_period_s());
       what_ = "the crawl of docs/walk.md (cycle " + std::to_string(c.cycle_s).substr(0, 3) + " s)";
@@ -398,11 +399,35 @@ int main(int argc, char** argv) {
         }
       }
       last = closed_loop(robot, model, placement, settings, start.ticks, networks, expert);
+      // where the cloned society first commands what the demonstration would not, in the state
+      // it is in: the tick, the actuator, what it said and what the demonstration says there
+      std::string first_off = "none";
+      for (std::size_t t = 0; t < last.heard.size() && first_off == "none"; ++t) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (robot.devices[i].kind != DeviceKind::kActuator) continue;
+          const auto said = ihu::command_of_level(last.heard[t][i]), want = ihu::command_of_level(last.labels[t][i]);
+          if (said == want) continue;
+          const auto name = [](ihu::Command c) {
+            return c == ihu::Command::kStepUp ? "up" : c == ihu::Command::kStepDown ? "down" : "hold";
+          };
+          first_off = "tick " + std::to_string(t) + ", " + robot.devices[i].name + " " + name(said) + " for " + name(want);
+          break;
+        }
+      }
+      int off = 0, actuator_ticks = 0;
+      for (std::size_t t = 0; t < last.heard.size(); ++t) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (robot.devices[i].kind != DeviceKind::kActuator) continue;
+          ++actuator_ticks;
+          off += ihu::command_of_level(last.heard[t][i]) != ihu::command_of_level(last.labels[t][i]) ? 1 : 0;
+        }
+      }
       verdict = in_society(weights);
       std::printf("round %d: %ld samples per IHU; fit: %.1f %% of the actuators' commands, %.1f %% of the sensors' "
-                  "levels; closed loop: %s\n",
+                  "levels; closed loop: %s; commands off the demonstration's: %d of %d, the first at %s\n",
                   round, static_cast<long>(samples.inputs[0].rows()), 100.0 * actuator_right / actuator_total,
-                  100.0 * (right - actuator_right) / (total - actuator_total), describe(verdict).c_str());
+                  100.0 * (right - actuator_right) / (total - actuator_total), describe(verdict).c_str(), off,
+                  actuator_ticks, first_off.c_str());
       std::fflush(stdout);
       if (round < dagger) append(samples, robot, last.raw, last.heard, last.labels);
     }

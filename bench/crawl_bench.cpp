@@ -258,7 +258,8 @@ int main(int argc, char** argv) {
   cli.add_option("--reflex-rear-j1", reflex_rear, "--reflex: rear J1 at u = 1 and u = 0 (rad)");
   cli.add_option("--reflex-lift", reflex.lift, "--reflex: knee bend in swing (rad)");
   cli.add_option("--reflex-sway", reflex.sway, "--reflex: J2 away from the next swing's side (rad)");
-  cli.add_option("--reflex-tie", reflex.tie, "--reflex: legs within this much u of the least are tied");
+  cli.add_option("--reflex-tie", reflex.tie, "--reflex: legs within this much u of the most forward are tied");
+  cli.add_option("--reflex-surge", reflex.surge, "--reflex: a front leg's swing starts at this u (the trunk further back)");
   cli.add_flag("--trace", trace, "print every tick's paw contacts, height, roll and pitch");
   try {
     cli.parse(argc, argv);
@@ -329,10 +330,11 @@ int main(int argc, char** argv) {
     if (scan) {  // a grid over the J1 ranges, the knee bend and the sway
       int kept = 0, tried = 0, gaits = 0;
       double fastest = -1;
-      for (const auto& [fb, ff] : std::vector<std::pair<double, double>>{{-0.35, 0.0}, {-0.3, 0.0}, {-0.3, 0.05}, {-0.25, 0.0}, {-0.25, 0.08}, {-0.35, -0.05}}) {
-        for (const auto& [rf, rb] : std::vector<std::pair<double, double>>{{-0.25, 0.03}, {-0.2, 0.03}, {-0.2, 0.08}, {-0.15, 0.03}, {-0.25, 0.08}}) {
-          for (const double lift : {0.15, 0.2, 0.25}) {
-            for (const double sway : {-0.05, 0.0, 0.05}) {
+      for (const auto& [fb, ff] : std::vector<std::pair<double, double>>{{-0.35, -0.05}, {-0.3, 0.0}, {-0.35, 0.0}, {-0.25, 0.05}}) {
+        for (const auto& [rf, rb] : std::vector<std::pair<double, double>>{{-0.6, -0.3}, {-0.45, -0.15}, {-0.2, 0.03}, {-0.35, 0.0}}) {
+          for (const double lift : {0.2, 0.3}) {
+            for (const double sway : {0.0, 0.1, 0.2}) {
+             for (const double surge : {0.0, 0.15, 0.3, 0.45}) {
               ihu::scripted::Reflex v = reflex;
               v.front_back = fb;
               v.front_front = ff;
@@ -340,6 +342,7 @@ int main(int argc, char** argv) {
               v.rear_back = rb;
               v.lift = lift;
               v.sway = sway;
+              v.surge = surge;
               const CrawlOutcome o = run_reflex(v, false);
               ++tried;
               const std::size_t fewest = *std::min_element(o.paw_lifts.begin(), o.paw_lifts.end());
@@ -348,11 +351,12 @@ int main(int argc, char** argv) {
                 fastest = std::max(fastest, o.forward_m / o.seconds);
                 if (fewest >= 5) ++gaits;
               }
-              std::printf("reflex front J1 %.2f,%.2f rear J1 %.2f,%.2f lift %.2f sway %+.2f: %.3f m in %.2f s = %.1f mm/s, "
-                          "lifts lf %zu rf %zu lh %zu rh %zu; %s\n",
-                          fb, ff, rf, rb, lift, sway, o.forward_m, o.seconds, 1e3 * o.forward_m / o.seconds,
+              std::printf("reflex front J1 %.2f,%.2f rear J1 %.2f,%.2f lift %.2f sway %+.2f surge %.2f: %.3f m in %.2f s = "
+                          "%.1f mm/s, lifts lf %zu rf %zu lh %zu rh %zu; %s\n",
+                          fb, ff, rf, rb, lift, sway, surge, o.forward_m, o.seconds, 1e3 * o.forward_m / o.seconds,
                           o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2], o.paw_lifts[3],
                           o.broken ? o.broken->reason.c_str() : "every rule kept");
+             }
             }
           }
         }

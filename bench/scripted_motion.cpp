@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "physics_node/robot_model.hpp"
+#include "society/quantisation.hpp"
 #include "tasks/walk.hpp"
 
 namespace ihu::scripted {
@@ -247,6 +248,20 @@ Crawl debounced_crawl() {
   return c;
 }
 
+Crawl interpolated_crawl() {
+  Crawl c;
+  c.cycle_s = 1.6;
+  c.front_back = -0.35;
+  c.front_front = -0.05;
+  c.rear_front = -0.6;
+  c.rear_back = -0.3;
+  c.lift = 0.2;
+  c.sway = 0.2;
+  c.surge = 0.1;
+  c.paw_debounce_ticks = 2;
+  return c;
+}
+
 void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands) {
   commands.assign(goals.size(), 0);
   for (std::size_t i = 0; i < goals.size(); ++i) {
@@ -353,7 +368,7 @@ CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<con
   return out;
 }
 
-ReflexCrawl::ReflexCrawl(const RobotDescription& robot, const Reflex& r) : r_(r), devices_(robot.devices.size()) {
+ReflexCrawl::ReflexCrawl(const RobotDescription& robot, const Reflex& r) : r_(r), devices_(robot.devices) {
   for (const std::string leg : {"lf", "rh", "rf", "lh"}) {
     Leg l;
     for (int k = 0; k < 3; ++k) {
@@ -379,8 +394,14 @@ double ReflexCrawl::progress(const Leg& leg, const std::vector<double>& raw) con
                    : (j1 - r_.rear_back) / (r_.rear_front - r_.rear_back);
 }
 
-void ReflexCrawl::commands(const std::vector<double>& raw, std::vector<int>& out) const {
-  out.assign(devices_, 0);
+void ReflexCrawl::commands(const std::vector<double>& readings, std::vector<int>& out) const {
+  out.assign(devices_.size(), 0);
+  // every sensor as the society hears it: quantised to its resolution, in its own units
+  std::vector<double> raw(readings.size());
+  for (std::size_t i = 0; i < readings.size() && i < devices_.size(); ++i) {
+    const DeviceInfo& d = devices_[i];
+    raw[i] = d.kind == DeviceKind::kSensor ? d.min + quantise_sensor(d, readings[i]) * (d.max - d.min) : readings[i];
+  }
   const auto angle = [&](const Leg& l, int k) { return raw[static_cast<std::size_t>(l.sensor[static_cast<std::size_t>(k)])]; };
   const auto set = [&](const Leg& l, int k, int c) { out[static_cast<std::size_t>(l.actuator[static_cast<std::size_t>(k)])] = c; };
   // one step toward `goal` unless within 0.04 rad: a band wider than a step, so that a servo
@@ -426,7 +447,9 @@ void ReflexCrawl::commands(const std::vector<double>& raw, std::vector<int>& out
   while (progress(legs_[ahead], raw) < most_u - r_.tie) --ahead;
   const std::size_t next = (ahead + 1) % legs_.size();
   const bool left_next = legs_[next].left;
-  const bool next_at_back = progress(legs_[next], raw) <= tolerance;
+  // the surge: a front leg's swing starts `surge` of its stride early, so the trunk stands
+  // further back (off the heavy head) while a front paw is up
+  const bool next_at_back = progress(legs_[next], raw) <= (legs_[next].front ? r_.surge : 0.0) + tolerance;
   // a paw still up after its swing reaches down: the knee straightens past the stand until the
   // paw touches (the next leg, at the back of its stride, is lifting instead)
   bool down = true;

@@ -151,6 +151,10 @@ class CrawlScript {
 // (26.8 mm/s; paw_debounce_ticks 2).
 Crawl raw_switch_crawl();
 Crawl debounced_crawl();
+// On the compliant, interpolated Aibo (robots/aibo_ers7_soft_paws_interpolated) with switches
+// debounced over 2 ticks, the fastest of crawl_bench --scan's crawls that lift every paw at least
+// 5 times: 16.1 mm/s, every rule kept for 20 s, lifts lf 11 rf 11 lh 12 rh 13 (docs/walk.md).
+Crawl interpolated_crawl();
 
 // One command step toward each goal: +1 / -1 where the target is more than 0.025 rad (half
 // the Aibo's step) below / above it, else 0; 0 where the goal is NaN.
@@ -168,7 +172,7 @@ void crawl_commands(const std::vector<double>& goals, const std::vector<double>&
 // - else, once every paw is down and the J2s have swayed the trunk away
 //   from the side of the next leg (the one after the most forward leg in the order LF, RH, RF,
 //   LH; of legs within `tie` of the most forward u, the last in that order): if the next leg is
-//   at u <= 0 its knee starts to bend (its swing), otherwise every J1 steps back one step (the
+//   at u <= 0 (a front leg at u <= `surge`) its knee starts to bend (its swing), otherwise every J1 steps back one step (the
 //   trunk advances on four paws).
 // So a front lift is always followed by a hind one (rule 4), from the stand on: there the legs
 // swing up to u = 1/4, 1/2, 3/4, 1 in turn, and from then on each swing follows a quarter
@@ -182,12 +186,16 @@ struct Reflex {
   double lift = 0.2;                            // knee bend in swing (rad)
   double sway = 0;                              // J2 (rad) away from the next swing's side
   double tie = 0.1;  // legs within this much u of the most forward count as tied
+  // a front leg's swing starts at u = surge instead of 0: the trunk is that much of a stride
+  // further back while a front paw is up, and makes it up in the next hind leg's turn
+  double surge = 0;
 };
 
 class ReflexCrawl {
  public:
   ReflexCrawl(const RobotDescription& robot, const Reflex& r);
-  // every actuator's command (-1, 0, +1) from the devices' readings (only the sensors' are used)
+  // every actuator's command (-1, 0, +1) from the devices' readings (only the sensors' are used,
+  // each quantised to its resolution as the society hears it)
   void commands(const std::vector<double>& raw, std::vector<int>& out) const;
 
  private:
@@ -199,7 +207,7 @@ class ReflexCrawl {
   double progress(const Leg& leg, const std::vector<double>& raw) const;
   Reflex r_;
   std::vector<Leg> legs_;  // LF, RH, RF, LH
-  std::size_t devices_ = 0;
+  std::vector<DeviceInfo> devices_;
 };
 
 // Runs `policy` (tick, every device's reading at its start, commands out) from Sony's stand for
