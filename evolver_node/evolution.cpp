@@ -469,8 +469,10 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     r.weights = opt.best_networks();
     return r;
   };
-  // a team's mean fitness over `episodes` under the rules on now (the episodes counted)
-  const auto team_fitness = [&](EvaluationRequest team, const std::vector<EpisodeStart>& episodes) {
+  // a team's mean fitness over `episodes` under the rules on now (the episodes counted), and
+  // in `ranked` what the optimiser ranks it by (the shaped fitness under shaping)
+  const auto team_fitnesses = [&](EvaluationRequest team, const std::vector<EpisodeStart>& episodes,
+                                  double* ranked) {
     std::vector<EvaluationRequest> runs;
     for (EpisodeStart s : episodes) {
       s.rules = rules_on(experiment, fired);
@@ -478,10 +480,17 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       runs.push_back(team);
     }
     const std::vector<EpisodeResult> results = evaluator.evaluate(runs);
-    double f = 0;
-    for (const auto& r : results) f += r.fitness;
+    double f = 0, shaped = 0;
+    for (const auto& r : results) {
+      f += r.fitness;
+      shaped += shaping ? shaping->fitness(r) : r.fitness;
+    }
     summary.evaluations += results.size();
+    if (ranked) *ranked = shaped / static_cast<double>(results.size());
     return f / static_cast<double>(results.size());
+  };
+  const auto team_fitness = [&](const EvaluationRequest& team, const std::vector<EpisodeStart>& episodes) {
+    return team_fitnesses(team, episodes, nullptr);
   };
   const auto champion_now = [&](int generation) {
     schema::Champion c = make_champion(experiment, robot, shape, opt.best_networks(),
@@ -578,6 +587,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       if (improved) {
         trial_champion = make_champion(experiment, robot, shape, best_trial_team.weights,
                                        best_trial_team.hidden, best_trial_task_fitness, g + 1);
+        if (has_rules) trial_champion->set_rules(rules_on(experiment, fired));
       }
     } else if (has_schedule) {
       improved = opt_improved && (!has_champion || opt.best_fitness() > champion_fitness);
@@ -685,11 +695,27 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
       line << "evolve: after generation " << g + 1 << " rule " << rule << " switched on (" << why
            << "); rules on: " << rules_text(rules_on(experiment, fired));
       if (opt.has_best()) {
-        const double f = team_fitness(best_team(), generation_starts(experiment, robot, g + 1));
+        const auto starts_now = generation_starts(experiment, robot, g + 1);
+        double ranked = 0;
+        const double f = team_fitnesses(best_team(), starts_now, &ranked);
         line << std::setprecision(6) << "; the best team scores " << f << " under them (was "
              << opt.best_fitness() << ")";
-        opt.rescore_best(f);
-        *checkpoint.mutable_champion() = champion_now(summary.best_generation);
+        if (shaping) {
+          // the optimiser's best-ever is its shaped fitness; the champion is the best trial by
+          // the task's own fitness, so it is measured again under the new rules by itself
+          line << ", shaped " << ranked;
+          opt.rescore_best(ranked);
+          if (has_champion) {
+            const LoadedChampion held{checkpoint.champion(), robot, shape};
+            champion_fitness = team_fitness(champion_request(held, starts_now.front()), starts_now);
+            line << "; the champion scores " << champion_fitness << " under them";
+            checkpoint.mutable_champion()->set_fitness(champion_fitness);
+            checkpoint.mutable_champion()->set_rules(rules_on(experiment, fired));
+          }
+        } else {
+          opt.rescore_best(f);
+          *checkpoint.mutable_champion() = champion_now(summary.best_generation);
+        }
         write_text_proto(summary.champion_file, checkpoint.champion());
       }
       switch_line = line.str();

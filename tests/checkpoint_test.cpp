@@ -236,6 +236,43 @@ fs::path write_tiny_walk(const fs::path& file) {
   return file;
 }
 
+// The rule schedule beside a shaping (the per-IHU credits): the optimiser's best-ever is its
+// shaped fitness and the champion the best trial by the task's own; at a switch each is measured
+// again under the new rules, and the champion carries the rules it was measured under, so that
+// evaluate replays its fitness (the champion's own networks, not the optimiser's best).
+TEST_F(CheckpointTest, AShapedRuleScheduleMeasuresItsChampionAgainAndItReplays) {
+  schema::Experiment e;
+  parse_text_proto(write_tiny_walk(*dir_ / "walk.pbtxt"), e);
+  auto* shaping = e.mutable_task()->mutable_shaping();
+  shaping->set_weight(0);
+  shaping->set_relay_weight(1);
+  shaping->set_ihu_credit_weight(4);
+  shaping->set_lift_credit_cap(10);
+  shaping->set_fitness_weight(50);
+  shaping->set_survival_weight(2);
+  const fs::path config = *dir_ / "shaped_walk.pbtxt";
+  write_text_proto(config, e);
+  const fs::path run = *dir_ / "shaped";
+  std::string out;
+  ASSERT_EQ(testing::run_command(fresh_run(config, run), out), 0) << out;
+  const auto at = out.find("evolve: after generation 2 rule 1 switched on");
+  ASSERT_NE(at, std::string::npos) << out;
+  const std::string line = out.substr(at, out.find('\n', at) - at);
+  EXPECT_NE(line.find(", shaped "), std::string::npos) << line;
+  EXPECT_NE(line.find("; the champion scores "), std::string::npos) << line;
+  schema::Champion champion;
+  parse_text_proto(run / "champion.pbtxt", champion);
+  EXPECT_EQ(champion.rules(), 3u) << "rules 1 and 2 were on at the end";
+  ASSERT_EQ(testing::run_command({evolver(), "evaluate", "--inprocess", "--champion", (run / "champion.pbtxt").string()},
+                                 out),
+            0)
+      << out;
+  const auto fitness_at = out.find("\"fitness\":");
+  ASSERT_NE(fitness_at, std::string::npos) << out;
+  EXPECT_EQ(std::stod(out.substr(fitness_at + 10)), champion.fitness()) << out;
+  EXPECT_NE(out.find("\"rules\":\"1,2\""), std::string::npos) << out;
+}
+
 TEST_F(CheckpointTest, RuleSwitchesAreLoggedRescoreTheChampionAndSurviveAResume) {
   const fs::path config = write_tiny_walk(*dir_ / "walk.pbtxt");
   std::string reference_out, out;
