@@ -14,6 +14,9 @@ function(ihu_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
+  if(IHU_SANITIZE)  # a sanitizer's build runs several times slower (bench/sanitizers.sh)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 6")
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${T_SERIAL}

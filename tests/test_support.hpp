@@ -25,6 +25,17 @@ extern char** environ;
 
 namespace ihu::testing {
 
+// How much longer a test's bounded waits may be: IHU_TEST_TIME_SCALE (default 1), which a
+// sanitizer's build sets (bench/sanitizers.sh: its processes run several times slower).
+inline double time_scale() {
+  const char* v = std::getenv("IHU_TEST_TIME_SCALE");
+  const double scale = v ? std::atof(v) : 1.0;
+  return scale >= 1.0 ? scale : 1.0;
+}
+inline std::chrono::milliseconds scaled(std::chrono::milliseconds timeout) {
+  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(timeout.count()) * time_scale()));
+}
+
 inline std::filesystem::path source_dir() {
   const char* d = std::getenv("IHU_SOURCE_DIR");
   return d ? d : std::filesystem::current_path();
@@ -190,7 +201,7 @@ inline int run_command(const std::vector<std::string>& argv, std::string& out,
   int code;
   {
     Child child(argv, log, extra_env);
-    code = child.wait(timeout);
+    code = child.wait(scaled(timeout));
     if (code == -1000) child.stop();
   }
   out = read_text(log);
