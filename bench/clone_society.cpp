@@ -1,9 +1,9 @@
 // Behaviour cloning of the IHU society (issue 16, docs/stand_up.md "Can the society express
 // it?"): fits the 31 IHU networks by supervised learning to a scripted stand-up or crawl, then
-// runs the cloned society closed-loop. It separates a search failure from a limit of the architecture:
-// if networks of the experiment's shape, each hearing only what it hears in the society, can
-// be fitted to get the robot up, the stand-up is expressible and the optimiser's failure is
-// the search's.
+// runs the cloned society closed-loop. It separates a search failure from a limit of the
+// architecture: if networks of the experiment's shape, each hearing only what it hears in the
+// society, can be fitted to get the robot up, the stand-up is expressible and the optimiser's
+// failure is the search's.
 //   clone_society [--experiment experiments/aibo_stand_up.pbtxt] [--out FILE.pbtxt]
 //                 [--dagger 10] [--epochs 3000] [--seed 1] [--reflex | --clock] [--balance]
 //                 [--heard-relays]
@@ -12,24 +12,30 @@
 // tests/aibo_model_test.cpp, one command step per tick); for the walk, the rule-keeping crawl of
 // docs/walk.md on the experiment's robot (bench/scripted_motion.hpp CrawlScript: the 12.5 mm/s
 // crawl on raw paw switches, or the 26.8 mm/s one where the experiment debounces them over 2
-// ticks, or on a robot with interpolated servos the 16.1 mm/s one that lifts every paw), judged under all four rules; or with --reflex the reflex crawl (scripted_motion.hpp
-// ReflexCrawl), whose every command is a function of the sensors, so that DAgger's labels of the
-// states a cloned society visits are the crawl's own; each for the experiment's episode. What each IHU hears at tick t is what it would hear in
-// the society if every IHU had said at t-1 what the script makes it say: an actuator IHU the
-// level of its scripted command (0, 0.5, 1), a sensor IHU its quantised reading; a sensor IHU
-// hears its own reading in its own slot. Each network (the experiment's: 31 inputs, 8 logistic
-// hidden units, one logistic output, no output bias; a recurrent one with its recurrent weights
-// at 0) is fitted to those pairs by Adam on the
-// squared error (actuator targets 1/6, 1/2, 5/6: the middles of the thirds the IHU maps to
-// down, hold, up; sensor targets their levels). A cloned society drifts from the states it was
-// shown; --dagger N then runs it closed-loop N times, labels every state it visits with the
-// script's command for that state (the script is a function of the servo targets: DAgger, Ross,
-// Gordon and Bagnell 2011) and refits on everything gathered.
+// ticks, or on a robot with interpolated servos the 16.1 mm/s one that lifts every paw), judged
+// under all four rules; or with --reflex the reflex crawl (scripted_motion.hpp ReflexCrawl),
+// whose every command is a function of the sensors, so that DAgger's labels of the states a
+// cloned society visits are the crawl's own; each for the experiment's episode.
+// What each IHU hears at tick t is what it would hear in the society if every IHU had said at
+// t-1 what the script makes it say: an actuator IHU the level of its scripted command (0, 0.5,
+// 1), a sensor IHU its quantised reading; a sensor IHU hears its own reading in its own slot.
+// Each network (the experiment's: 31 inputs, 8 logistic hidden units, one logistic output, no
+// output bias; a recurrent one with its recurrent weights at 0, or with --clock an actuator's
+// clock units fixed and the rest fitted around them, see Clock) is fitted to those pairs by Adam
+// on the squared error (actuator targets 1/6, 1/2, 5/6: the middles of the thirds the IHU maps
+// to down, hold, up; sensor targets their levels; --balance weights an actuator's commands by
+// the inverse of their share, --heard-relays fits the actuators on what the fitted sensor IHUs
+// say). A cloned society drifts from the states it was shown; --dagger N then runs it
+// closed-loop N times, labels every state it visits with the script's command for that state
+// (the script is a function of the servo targets and, for a clocked crawl, the time: DAgger,
+// Ross, Gordon and Bagnell 2011) and refits on everything gathered.
 // Prints, per round, the fit (the share of ticks each network's quantised output equals its
-// target) and the closed-loop outcome (fitness, height, paws); writes the last round's
-// networks as a champion whose fitness is the closed-loop one through the in-process society
-// (the bridge, 31 IhuUnits and the farm), which the tool checks against its own run of the
-// loop: `evolver_node evaluate --champion FILE` replays it, in-process or over DDS.
+// target), the closed-loop outcome (fitness, height, paws), how many of the closed loop's
+// commands differ from the script's and where the first does, and a diagnosis: the same loop
+// with every sensor IHU relaying its sensor exactly. Writes the last round's networks as a
+// champion whose fitness is the closed-loop one through the in-process society (the bridge, 31
+// IhuUnits and the farm), which the tool checks against its own run of the loop: `evolver_node
+// evaluate --champion FILE` replays it, in-process or over DDS.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
