@@ -36,6 +36,8 @@
 // champion whose fitness is the closed-loop one through the in-process society (the bridge, 31
 // IhuUnits and the farm), which the tool checks against its own run of the loop: `evolver_node
 // evaluate --champion FILE` replays it, in-process or over DDS.
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,9 +46,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <Eigen/Dense>
 
 #include "bench/scripted_motion.hpp"
 #include "evolver_node/champion.hpp"
@@ -57,15 +56,15 @@
 #include "physics_node/physics_bridge.hpp"
 #include "physics_node/robot_model.hpp"
 #include "physics_node/world.hpp"
+#include "society/command_line.hpp"
 #include "society/inprocess_bus.hpp"
+#include "society/input_error.hpp"
+#include "society/network.hpp"
+#include "society/quantisation.hpp"
+#include "society/text_proto.hpp"
 #include "tasks/task.hpp"
 #include "tasks/walk.hpp"
 #include "tasks/walk_rules.hpp"
-#include "society/network.hpp"
-#include "society/quantisation.hpp"
-#include "society/input_error.hpp"
-#include "society/text_proto.hpp"
-#include "society/command_line.hpp"
 
 namespace {
 
@@ -102,7 +101,8 @@ std::vector<double> scripted_outputs(const ihu::RobotDescription& robot, const s
 // actuator reads its target), so that a state a cloned society visits can be labelled too.
 class Expert {
  public:
-  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e, bool reflex) : robot_(robot) {
+  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e, bool reflex)
+      : robot_(robot) {
     if (e.task().name() == "walk" && reflex) {
       reflex_ = std::make_unique<ihu::scripted::ReflexCrawl>(robot, ihu::scripted::Reflex{});
       what_ = "the reflex crawl of docs/walk.md (no clock: every command from the sensors)";
@@ -110,9 +110,10 @@ class Expert {
     }
     if (e.task().name() == "walk") {
       // docs/walk.md's rule-keeping crawl for the experiment's paw switches
-      ihu::scripted::Crawl c = e.task().contact_debounce_ticks() <= 1 ? ihu::scripted::raw_switch_crawl()
-                               : robot.spec.servo_model().interpolate_targets() ? ihu::scripted::interpolated_crawl()
-                                                                                : ihu::scripted::debounced_crawl();
+      ihu::scripted::Crawl c =
+          e.task().contact_debounce_ticks() <= 1           ? ihu::scripted::raw_switch_crawl()
+          : robot.spec.servo_model().interpolate_targets() ? ihu::scripted::interpolated_crawl()
+                                                           : ihu::scripted::debounced_crawl();
       c.paw_debounce_ticks = e.task().contact_debounce_ticks();
       cycle_s_ = c.cycle_s;
       grow_cycles_ = c.grow_cycles;
@@ -224,8 +225,8 @@ Eigen::VectorXd sample_weights(const DeviceInfo& d, const Eigen::VectorXd& y, bo
 // its bias, [its recurrent weights,] its output weight) to (x, y) by full-batch Adam on the mean
 // squared error, from `w`. A recurrent network is fitted with its recurrent weights at 0: a
 // feed-forward map is one of the networks of its shape.
-void fit(std::vector<double>& w, const ihu::NetworkShape& shape, const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
-         const Eigen::VectorXd& weight, int epochs) {
+void fit(std::vector<double>& w, const ihu::NetworkShape& shape, const Eigen::MatrixXd& x,
+         const Eigen::VectorXd& y, const Eigen::VectorXd& weight, int epochs) {
   const Eigen::Index n = x.cols(), m = x.rows(), h = shape.hidden;
   const Eigen::Index genes = shape.neuron_genes();
   const Eigen::Index out_at = genes - 1;  // the output weight closes each neuron's genes
@@ -246,8 +247,9 @@ void fit(std::vector<double>& w, const ihu::NetworkShape& shape, const Eigen::Ma
   for (int epoch = 1; epoch <= epochs; ++epoch) {
     const Eigen::MatrixXd a = ((x * W.transpose()).rowwise() + b.transpose()).unaryExpr(logistic);  // m x h
     const Eigen::VectorXd out = (a * v).unaryExpr(logistic);                                          // m
-    const Eigen::VectorXd d_out = (2.0 / static_cast<double>(m)) * (out - y).cwiseProduct(weight).cwiseProduct(
-                                      out.cwiseProduct(Eigen::VectorXd::Ones(m) - out));
+    const Eigen::VectorXd d_out =
+        (2.0 / static_cast<double>(m)) * (out - y).cwiseProduct(weight).cwiseProduct(
+                                             out.cwiseProduct(Eigen::VectorXd::Ones(m) - out));
     const Eigen::VectorXd g_v = a.transpose() * d_out;
     const Eigen::MatrixXd d_a = (d_out * v.transpose()).cwiseProduct(a.cwiseProduct(Eigen::MatrixXd::Ones(m, h) - a));
     const Eigen::MatrixXd g_W = d_a.transpose() * x;
@@ -375,7 +377,8 @@ struct Clock {
 // hidden unit, the clock's at t too. Full-batch Adam on the squared error, as fit().
 void fit_clocked(std::vector<double>& w, const ihu::NetworkShape& shape, const Clock& clock,
                  const std::vector<std::array<double, 3>>& clock_states, const Eigen::MatrixXd& x,
-                 const Eigen::VectorXd& y, const Eigen::VectorXd& weight, const std::vector<int>& ticks, int epochs) {
+                 const Eigen::VectorXd& y, const Eigen::VectorXd& weight,
+                 const std::vector<int>& ticks, int epochs) {
   const Eigen::Index n = x.cols(), m = x.rows(), K = Clock::kUnits, h = shape.hidden - K;
   const Eigen::Index genes = shape.neuron_genes(), out_at = genes - 1;
   clock.write(w, shape);
@@ -383,7 +386,8 @@ void fit_clocked(std::vector<double>& w, const ihu::NetworkShape& shape, const C
   for (Eigen::Index r = 0; r < m; ++r) {
     const int t = ticks[static_cast<std::size_t>(r)];
     for (Eigen::Index k = 0; k < K; ++k) {
-      before(r, k) = t == 0 ? 0.0 : clock_states[static_cast<std::size_t>(t - 1)][static_cast<std::size_t>(k)];
+      before(r, k) =
+          t == 0 ? 0.0 : clock_states[static_cast<std::size_t>(t - 1)][static_cast<std::size_t>(k)];
       now(r, k) = clock_states[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)];
     }
   }
@@ -412,12 +416,15 @@ void fit_clocked(std::vector<double>& w, const ihu::NetworkShape& shape, const C
   Eigen::MatrixXd bm = b, vm = v, vcm = vc;
   const auto logistic = [](double z) { return 1.0 / (1.0 + std::exp(-z)); };
   for (int epoch = 1; epoch <= epochs; ++epoch) {
-    const Eigen::MatrixXd a = ((x * W.transpose() + before * U.transpose()).rowwise() + bm.col(0).transpose())
-                                  .unaryExpr(logistic);
+    const Eigen::MatrixXd a =
+        ((x * W.transpose() + before * U.transpose()).rowwise() + bm.col(0).transpose())
+            .unaryExpr(logistic);
     const Eigen::VectorXd out = (a * vm.col(0) + now * vcm.col(0)).unaryExpr(logistic);
-    const Eigen::VectorXd d_out = (2.0 / static_cast<double>(m)) * (out - y).cwiseProduct(weight).cwiseProduct(
-                                      out.cwiseProduct(Eigen::VectorXd::Ones(m) - out));
-    const Eigen::MatrixXd d_a = (d_out * vm.col(0).transpose()).cwiseProduct(a.cwiseProduct(Eigen::MatrixXd::Ones(m, h) - a));
+    const Eigen::VectorXd d_out =
+        (2.0 / static_cast<double>(m)) * (out - y).cwiseProduct(weight).cwiseProduct(
+                                             out.cwiseProduct(Eigen::VectorXd::Ones(m) - out));
+    const Eigen::MatrixXd d_a = (d_out * vm.col(0).transpose())
+                                    .cwiseProduct(a.cwiseProduct(Eigen::MatrixXd::Ones(m, h) - a));
     adam(W, mW, d_a.transpose() * x, epoch);
     adam(U, mU, d_a.transpose() * before, epoch);
     adam(bm, mb, d_a.colwise().sum().transpose(), epoch);
@@ -446,9 +453,11 @@ struct Episode {
   int paws = 0;
 };
 
-Episode closed_loop(const ihu::RobotDescription& robot, const std::shared_ptr<const ihu::physics::RobotModel>& model,
-                    const ihu::physics::Placement& placement, const ihu::physics::WorldSettings& settings,
-                    uint32_t ticks, std::vector<ihu::Network>& networks, const Expert& expert_policy,
+Episode closed_loop(const ihu::RobotDescription& robot,
+                    const std::shared_ptr<const ihu::physics::RobotModel>& model,
+                    const ihu::physics::Placement& placement,
+                    const ihu::physics::WorldSettings& settings, uint32_t ticks,
+                    std::vector<ihu::Network>& networks, const Expert& expert_policy,
                     bool perfect_relays = false) {
   const std::size_t n = robot.devices.size();
   ihu::physics::World world(model, placement, settings);
@@ -499,12 +508,16 @@ int main(int argc, char** argv) {
   cli.add_option("--epochs", epochs, "Adam epochs per fit")->check(CLI::Range(1, 1000000));
   cli.add_option("--seed", seed, "the networks' initial weights")->check(ihu::kNonNegativeInteger);
   bool reflex = false, with_clock = false, balance = false, heard_relays = false;
-  cli.add_flag("--heard-relays", heard_relays,
-               "fit the actuators on what the fitted sensor IHUs say, not on the sensors' own levels");
-  cli.add_flag("--balance", balance, "weight each actuator's commands by the inverse of their share in the fit");
-  cli.add_flag("--reflex", reflex, "walk: clone the reflex crawl (no clock) instead of the clocked one");
+  cli.add_flag(
+      "--heard-relays", heard_relays,
+      "fit the actuators on what the fitted sensor IHUs say, not on the sensors' own levels");
+  cli.add_flag("--balance", balance,
+               "weight each actuator's commands by the inverse of their share in the fit");
+  cli.add_flag("--reflex", reflex,
+               "walk: clone the reflex crawl (no clock) instead of the clocked one");
   cli.add_flag("--clock", with_clock,
-               "walk: every actuator IHU carries a clock in three of its recurrent hidden units, and the crawl runs at its period");
+               "walk: every actuator IHU carries a clock in three of its recurrent hidden units, "
+               "and the crawl runs at its period");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& bad) {
@@ -526,24 +539,30 @@ int main(int argc, char** argv) {
     const ihu::physics::WorldSettings settings{start.control_period_s, start.substeps, start.physics};
     const std::size_t n = robot.devices.size();
     if (reflex && experiment.task().name() != "walk") {
-      throw ihu::InputError(experiment_file.string(), "task.name", "--reflex clones a crawl: needs the walk",
-                            experiment.task().name());
+      throw ihu::InputError(experiment_file.string(), "task.name",
+                            "--reflex clones a crawl: needs the walk", experiment.task().name());
     }
     if (with_clock && (reflex || experiment.task().name() != "walk")) {
-      throw ihu::InputError(experiment_file.string(), "task.name", "--clock clones the clocked crawl: needs the walk, without --reflex",
+      throw ihu::InputError(experiment_file.string(), "task.name",
+                            "--clock clones the clocked crawl: needs the walk, without --reflex",
                             experiment.task().name());
     }
-    if (with_clock && (experiment.network().kind() != ihu::schema::NetworkConfig::RECURRENT || shape.hidden <= Clock::kUnits)) {
-      throw ihu::InputError(experiment_file.string(), "network.kind", "--clock needs recurrent networks of more than 3 hidden units",
+    if (with_clock && (experiment.network().kind() != ihu::schema::NetworkConfig::RECURRENT ||
+                       shape.hidden <= Clock::kUnits)) {
+      throw ihu::InputError(experiment_file.string(), "network.kind",
+                            "--clock needs recurrent networks of more than 3 hidden units",
                             ihu::schema::NetworkConfig::Kind_Name(experiment.network().kind()));
     }
     const Expert expert(robot, experiment, reflex);
     const double period_ticks = expert.cycle_s() / experiment.control_period_s();
     const Clock clock(period_ticks, expert.grow_cycles() * period_ticks);
-    const std::vector<std::array<double, 3>> clock_states = clock.states(static_cast<int>(start.ticks));
+    const std::vector<std::array<double, 3>> clock_states =
+        clock.states(static_cast<int>(start.ticks));
     if (with_clock) {
-      std::printf("clock: period %.4f ticks (the crawl's %.4f), theta %.6f; the timer crosses 1/2 at tick %d\n",
-                  clock.period_ticks(), period_ticks, clock.theta, clock.crossing(clock.timer_b));
+      std::printf(
+          "clock: period %.4f ticks (the crawl's %.4f), theta %.6f; the timer crosses 1/2 at tick "
+          "%d\n",
+          clock.period_ticks(), period_ticks, clock.theta, clock.crossing(clock.timer_b));
     }
     // the society's own verdict on a set of networks: the bridge, 31 IhuUnits and the farm
     ihu::InProcessBus bus;
@@ -619,25 +638,30 @@ int main(int argc, char** argv) {
           for (std::size_t j = 0; j < n; ++j) {
             if (robot.devices[j].kind != DeviceKind::kSensor) continue;
             for (Eigen::Index r = 0; r < x.rows(); ++r) {
-              x(r, static_cast<Eigen::Index>(j)) = samples.ticks[static_cast<std::size_t>(r)] == 0 ? 0.0 : relayed[j](r - 1);
+              x(r, static_cast<Eigen::Index>(j)) =
+                  samples.ticks[static_cast<std::size_t>(r)] == 0 ? 0.0 : relayed[j](r - 1);
             }
           }
         }
         const Eigen::VectorXd weight = sample_weights(d, samples.targets[i], balance);
         if (with_clock && d.kind == DeviceKind::kActuator) {
-          fit_clocked(weights[i], shape, clock, clock_states, x, samples.targets[i], weight, samples.ticks, epochs);
+          fit_clocked(weights[i], shape, clock, clock_states, x, samples.targets[i], weight,
+                      samples.ticks, epochs);
         } else {
           fit(weights[i], shape, x, samples.targets[i], weight, epochs);
         }
         ihu::Network net(shape, weights[i]);
         Eigen::VectorXd said(x.rows());
         for (Eigen::Index t = 0; t < x.rows(); ++t) {
-          if (samples.ticks[static_cast<std::size_t>(t)] == 0) net.reset();  // an episode's first tick
+          if (samples.ticks[static_cast<std::size_t>(t)] == 0)
+            net.reset();  // an episode's first tick
           const Eigen::VectorXd row = x.row(t).transpose();
-          said(t) = ihu::quantise_output(d, net.activate(std::vector<double>(row.data(), row.data() + row.size())));
+          said(t) = ihu::quantise_output(
+              d, net.activate(std::vector<double>(row.data(), row.data() + row.size())));
           const double want = samples.targets[i](t);
-          const bool ok = d.kind == DeviceKind::kActuator ? ihu::actuator_command(said(t)) == ihu::actuator_command(want)
-                                                          : std::abs(said(t) - want) <= 0.5 / ihu::sensor_steps(d) + 1e-12;
+          const bool ok = d.kind == DeviceKind::kActuator
+                              ? ihu::actuator_command(said(t)) == ihu::actuator_command(want)
+                              : std::abs(said(t) - want) <= 0.5 / ihu::sensor_steps(d) + 1e-12;
           right += ok ? 1 : 0;
           ++total;
           if (d.kind == DeviceKind::kActuator) {
@@ -655,12 +679,16 @@ int main(int argc, char** argv) {
       for (std::size_t t = 0; t < last.heard.size() && first_off == "none"; ++t) {
         for (std::size_t i = 0; i < n; ++i) {
           if (robot.devices[i].kind != DeviceKind::kActuator) continue;
-          const auto said = ihu::command_of_level(last.heard[t][i]), want = ihu::command_of_level(last.labels[t][i]);
+          const auto said = ihu::command_of_level(last.heard[t][i]),
+                     want = ihu::command_of_level(last.labels[t][i]);
           if (said == want) continue;
           const auto name = [](ihu::Command c) {
-            return c == ihu::Command::kStepUp ? "up" : c == ihu::Command::kStepDown ? "down" : "hold";
+            return c == ihu::Command::kStepUp     ? "up"
+                   : c == ihu::Command::kStepDown ? "down"
+                                                  : "hold";
           };
-          first_off = "tick " + std::to_string(t) + ", " + robot.devices[i].name + " " + name(said) + " for " + name(want);
+          first_off = "tick " + std::to_string(t) + ", " + robot.devices[i].name + " " +
+                      name(said) + " for " + name(want);
           break;
         }
       }
@@ -669,12 +697,15 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < n; ++i) {
           if (robot.devices[i].kind != DeviceKind::kActuator) continue;
           ++actuator_ticks;
-          off += ihu::command_of_level(last.heard[t][i]) != ihu::command_of_level(last.labels[t][i]) ? 1 : 0;
+          off += ihu::command_of_level(last.heard[t][i]) != ihu::command_of_level(last.labels[t][i])
+                     ? 1
+                     : 0;
         }
       }
       verdict = in_society(weights);
       // the diagnosis: the same actuator networks, the sensor IHUs relaying exactly
-      const Episode ideal = closed_loop(robot, model, placement, settings, start.ticks, networks, expert, true);
+      const Episode ideal =
+          closed_loop(robot, model, placement, settings, start.ticks, networks, expert, true);
       std::size_t ideal_ticks = 0;
       {
         std::vector<std::string> names;
@@ -690,12 +721,16 @@ int main(int argc, char** argv) {
           }
         }
       }
-      std::printf("round %d: %ld samples per IHU; fit: %.1f %% of the actuators' commands, %.1f %% of the sensors' "
-                  "levels; closed loop: %s; commands off the demonstration's: %d of %d, the first at %s; with exact "
-                  "relays (diagnosis): forward %.3f m, rules kept for %zu ticks\n",
-                  round, static_cast<long>(samples.inputs[0].rows()), 100.0 * actuator_right / actuator_total,
-                  100.0 * (right - actuator_right) / (total - actuator_total), describe(verdict).c_str(), off,
-                  actuator_ticks, first_off.c_str(), ideal.base.x_m, ideal_ticks);
+      std::printf(
+          "round %d: %ld samples per IHU; fit: %.1f %% of the actuators' commands, %.1f %% of the "
+          "sensors' "
+          "levels; closed loop: %s; commands off the demonstration's: %d of %d, the first at %s; "
+          "with exact "
+          "relays (diagnosis): forward %.3f m, rules kept for %zu ticks\n",
+          round, static_cast<long>(samples.inputs[0].rows()),
+          100.0 * actuator_right / actuator_total,
+          100.0 * (right - actuator_right) / (total - actuator_total), describe(verdict).c_str(),
+          off, actuator_ticks, first_off.c_str(), ideal.base.x_m, ideal_ticks);
       std::fflush(stdout);
       if (round < dagger) append(samples, robot, last.raw, last.heard, last.labels);
     }

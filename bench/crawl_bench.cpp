@@ -116,7 +116,8 @@ void print(const Crawl& c, const CrawlOutcome& o) {
   std::printf(
       "cycle %.2f s swing %.2f front J1 %.2f..%.2f rear J1 %.2f..%.2f lift %.2f sway %.2f surge "
       "%.2f: %.3f m "
-      "in %.2f s = %.1f mm/s, height %.1f mm, %zu lifts (lf %zu rf %zu lh %zu rh %zu), %zu servo steps; %s\n",
+      "in %.2f s = %.1f mm/s, height %.1f mm, %zu lifts (lf %zu rf %zu lh %zu rh %zu), %zu servo "
+      "steps; %s\n",
       c.cycle_s, c.swing, c.front_back, c.front_front, c.rear_front, c.rear_back, c.lift, c.sway,
       c.surge, o.forward_m, o.seconds, 1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m,
       o.lifts, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2], o.paw_lifts[3], o.steps,
@@ -252,14 +253,18 @@ int main(int argc, char** argv) {
   ihu::scripted::Reflex reflex;
   bool use_reflex = false;
   std::string reflex_front = "-0.3,0", reflex_rear = "-0.2,0.03";
-  cli.add_flag("--reflex", use_reflex,
-               "the reflex crawl (scripted_motion.hpp Reflex: no clock, every command from the sensors)");
+  cli.add_flag(
+      "--reflex", use_reflex,
+      "the reflex crawl (scripted_motion.hpp Reflex: no clock, every command from the sensors)");
   cli.add_option("--reflex-front-j1", reflex_front, "--reflex: front J1 at u = 0 and u = 1 (rad)");
   cli.add_option("--reflex-rear-j1", reflex_rear, "--reflex: rear J1 at u = 1 and u = 0 (rad)");
   cli.add_option("--reflex-lift", reflex.lift, "--reflex: knee bend in swing (rad)");
-  cli.add_option("--reflex-sway", reflex.sway, "--reflex: J2 away from the next swing's side (rad)");
-  cli.add_option("--reflex-tie", reflex.tie, "--reflex: legs within this much u of the most forward are tied");
-  cli.add_option("--reflex-surge", reflex.surge, "--reflex: a front leg's swing starts at this u (the trunk further back)");
+  cli.add_option("--reflex-sway", reflex.sway,
+                 "--reflex: J2 away from the next swing's side (rad)");
+  cli.add_option("--reflex-tie", reflex.tie,
+                 "--reflex: legs within this much u of the most forward are tied");
+  cli.add_option("--reflex-surge", reflex.surge,
+                 "--reflex: a front leg's swing starts at this u (the trunk further back)");
   cli.add_flag("--trace", trace, "print every tick's paw contacts, height, roll and pitch");
   try {
     cli.parse(argc, argv);
@@ -316,62 +321,75 @@ int main(int argc, char** argv) {
   if (use_reflex) {
     if (!parse_pair(reflex_front, reflex.front_back, reflex.front_front) ||
         !parse_pair(reflex_rear, reflex.rear_front, reflex.rear_back)) {
-      std::cerr << "crawl_bench: --reflex-front-j1 / --reflex-rear-j1: must be two increasing angles a,b (values '"
+      std::cerr << "crawl_bench: --reflex-front-j1 / --reflex-rear-j1: must be two increasing "
+                   "angles a,b (values '"
                 << reflex_front << "', '" << reflex_rear << "')\n";
       return 2;
     }
     const auto run_reflex = [&](const ihu::scripted::Reflex& r, bool trace_it) {
       const ihu::scripted::ReflexCrawl crawl(robot, r);
-      const ihu::scripted::Policy policy = [&](int, const std::vector<double>& raw, std::vector<int>& commands) {
+      const ihu::scripted::Policy policy = [&](int, const std::vector<double>& raw,
+                                               std::vector<int>& commands) {
         crawl.commands(raw, commands);
       };
-      return ihu::scripted::run_policy(robot, model, policy, c.paw_debounce_ticks, seconds, settings, trace_it);
+      return ihu::scripted::run_policy(robot, model, policy, c.paw_debounce_ticks, seconds,
+                                       settings, trace_it);
     };
     if (scan) {  // a grid over the J1 ranges, the knee bend and the sway
       int kept = 0, tried = 0, gaits = 0;
       double fastest = -1;
-      for (const auto& [fb, ff] : std::vector<std::pair<double, double>>{{-0.35, -0.05}, {-0.3, 0.0}, {-0.35, 0.0}, {-0.25, 0.05}}) {
-        for (const auto& [rf, rb] : std::vector<std::pair<double, double>>{{-0.6, -0.3}, {-0.45, -0.15}, {-0.2, 0.03}, {-0.35, 0.0}}) {
+      for (const auto& [fb, ff] : std::vector<std::pair<double, double>>{
+               {-0.35, -0.05}, {-0.3, 0.0}, {-0.35, 0.0}, {-0.25, 0.05}}) {
+        for (const auto& [rf, rb] : std::vector<std::pair<double, double>>{
+                 {-0.6, -0.3}, {-0.45, -0.15}, {-0.2, 0.03}, {-0.35, 0.0}}) {
           for (const double lift : {0.2, 0.3}) {
             for (const double sway : {0.0, 0.1, 0.2}) {
-             for (const double surge : {0.0, 0.15, 0.3, 0.45}) {
-              ihu::scripted::Reflex v = reflex;
-              v.front_back = fb;
-              v.front_front = ff;
-              v.rear_front = rf;
-              v.rear_back = rb;
-              v.lift = lift;
-              v.sway = sway;
-              v.surge = surge;
-              const CrawlOutcome o = run_reflex(v, false);
-              ++tried;
-              const std::size_t fewest = *std::min_element(o.paw_lifts.begin(), o.paw_lifts.end());
-              if (!o.broken) {
-                ++kept;
-                fastest = std::max(fastest, o.forward_m / o.seconds);
-                if (fewest >= 5) ++gaits;
+              for (const double surge : {0.0, 0.15, 0.3, 0.45}) {
+                ihu::scripted::Reflex v = reflex;
+                v.front_back = fb;
+                v.front_front = ff;
+                v.rear_front = rf;
+                v.rear_back = rb;
+                v.lift = lift;
+                v.sway = sway;
+                v.surge = surge;
+                const CrawlOutcome o = run_reflex(v, false);
+                ++tried;
+                const std::size_t fewest =
+                    *std::min_element(o.paw_lifts.begin(), o.paw_lifts.end());
+                if (!o.broken) {
+                  ++kept;
+                  fastest = std::max(fastest, o.forward_m / o.seconds);
+                  if (fewest >= 5) ++gaits;
+                }
+                std::printf(
+                    "reflex front J1 %.2f,%.2f rear J1 %.2f,%.2f lift %.2f sway %+.2f surge %.2f: "
+                    "%.3f m in %.2f s = "
+                    "%.1f mm/s, lifts lf %zu rf %zu lh %zu rh %zu; %s\n",
+                    fb, ff, rf, rb, lift, sway, surge, o.forward_m, o.seconds,
+                    1e3 * o.forward_m / o.seconds, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2],
+                    o.paw_lifts[3], o.broken ? o.broken->reason.c_str() : "every rule kept");
               }
-              std::printf("reflex front J1 %.2f,%.2f rear J1 %.2f,%.2f lift %.2f sway %+.2f surge %.2f: %.3f m in %.2f s = "
-                          "%.1f mm/s, lifts lf %zu rf %zu lh %zu rh %zu; %s\n",
-                          fb, ff, rf, rb, lift, sway, surge, o.forward_m, o.seconds, 1e3 * o.forward_m / o.seconds,
-                          o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2], o.paw_lifts[3],
-                          o.broken ? o.broken->reason.c_str() : "every rule kept");
-             }
             }
           }
         }
       }
-      std::printf("reflex scan: %d of %d variants kept every rule for %.0f s (%d of them lifting every paw at least 5 "
-                  "times); fastest %.1f mm/s\n", kept, tried, seconds, gaits, 1e3 * fastest);
+      std::printf(
+          "reflex scan: %d of %d variants kept every rule for %.0f s (%d of them lifting every paw "
+          "at least 5 "
+          "times); fastest %.1f mm/s\n",
+          kept, tried, seconds, gaits, 1e3 * fastest);
       return 0;
     }
     const CrawlOutcome o = run_reflex(reflex, trace);
-    std::printf("reflex crawl: front J1 %s, rear J1 %s, lift %.2f, sway %.2f: %.3f m in %.2f s = %.1f mm/s, "
-                "height %.1f mm, lifts lf %zu rf %zu lh %zu rh %zu, %zu servo steps; %s\n",
-                reflex_front.c_str(), reflex_rear.c_str(), reflex.lift, reflex.sway, o.forward_m, o.seconds,
-                1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2],
-                o.paw_lifts[3], o.steps,
-                o.broken ? o.broken->reason.c_str() : "every rule kept");
+    std::printf(
+        "reflex crawl: front J1 %s, rear J1 %s, lift %.2f, sway %.2f: %.3f m in %.2f s = %.1f "
+        "mm/s, "
+        "height %.1f mm, lifts lf %zu rf %zu lh %zu rh %zu, %zu servo steps; %s\n",
+        reflex_front.c_str(), reflex_rear.c_str(), reflex.lift, reflex.sway, o.forward_m, o.seconds,
+        1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m, o.paw_lifts[0], o.paw_lifts[1],
+        o.paw_lifts[2], o.paw_lifts[3], o.steps,
+        o.broken ? o.broken->reason.c_str() : "every rule kept");
     return 0;
   }
   if (!scan) {

@@ -270,8 +270,9 @@ void crawl_commands(const std::vector<double>& goals, const std::vector<double>&
   }
 }
 
-CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
-                       const Crawl& c, double seconds, const physics::WorldSettings& settings, bool trace) {
+CrawlOutcome run_crawl(const RobotDescription& robot,
+                       const std::shared_ptr<const physics::RobotModel>& model, const Crawl& c,
+                       double seconds, const physics::WorldSettings& settings, bool trace) {
   const auto& devices = robot.devices;
   std::vector<double> target(devices.size(), 0.0);
   for (std::size_t i = 0; i < devices.size(); ++i) {
@@ -292,7 +293,8 @@ CrawlOutcome run_crawl(const RobotDescription& robot, const std::shared_ptr<cons
   return run_policy(robot, model, clock, c.paw_debounce_ticks, seconds, settings, trace);
 }
 
-CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+CrawlOutcome run_policy(const RobotDescription& robot,
+                        const std::shared_ptr<const physics::RobotModel>& model,
                         const Policy& policy, int paw_debounce_ticks, double seconds,
                         const physics::WorldSettings& settings, bool trace) {
   physics::World world = stand_world(robot, model, settings);
@@ -368,20 +370,24 @@ CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<con
   return out;
 }
 
-ReflexCrawl::ReflexCrawl(const RobotDescription& robot, const Reflex& r) : r_(r), devices_(robot.devices) {
+ReflexCrawl::ReflexCrawl(const RobotDescription& robot, const Reflex& r)
+    : r_(r), devices_(robot.devices) {
   for (const std::string leg : {"lf", "rh", "rf", "lh"}) {
     Leg l;
     for (int k = 0; k < 3; ++k) {
       const std::string joint = leg + "_j" + std::to_string(k + 1);
       l.actuator[static_cast<std::size_t>(k)] = robot.device_index(joint);
       l.sensor[static_cast<std::size_t>(k)] = robot.device_index(joint + "_angle");
-      if (l.actuator[static_cast<std::size_t>(k)] < 0 || l.sensor[static_cast<std::size_t>(k)] < 0) {
-        throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + joint + " or " + joint +
-                                 "_angle");
+      if (l.actuator[static_cast<std::size_t>(k)] < 0 ||
+          l.sensor[static_cast<std::size_t>(k)] < 0) {
+        throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + joint +
+                                 " or " + joint + "_angle");
       }
     }
     l.paw = robot.device_index(leg + "_paw");
-    if (l.paw < 0) throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + leg + "_paw");
+    if (l.paw < 0)
+      throw std::runtime_error("reflex crawl: robot " + robot.name + " has no device " + leg +
+                               "_paw");
     l.front = leg[1] == 'f';
     l.left = leg[0] == 'l';
     legs_.push_back(l);
@@ -400,10 +406,16 @@ void ReflexCrawl::commands(const std::vector<double>& readings, std::vector<int>
   std::vector<double> raw(readings.size());
   for (std::size_t i = 0; i < readings.size() && i < devices_.size(); ++i) {
     const DeviceInfo& d = devices_[i];
-    raw[i] = d.kind == DeviceKind::kSensor ? d.min + quantise_sensor(d, readings[i]) * (d.max - d.min) : readings[i];
+    raw[i] = d.kind == DeviceKind::kSensor
+                 ? d.min + quantise_sensor(d, readings[i]) * (d.max - d.min)
+                 : readings[i];
   }
-  const auto angle = [&](const Leg& l, int k) { return raw[static_cast<std::size_t>(l.sensor[static_cast<std::size_t>(k)])]; };
-  const auto set = [&](const Leg& l, int k, int c) { out[static_cast<std::size_t>(l.actuator[static_cast<std::size_t>(k)])] = c; };
+  const auto angle = [&](const Leg& l, int k) {
+    return raw[static_cast<std::size_t>(l.sensor[static_cast<std::size_t>(k)])];
+  };
+  const auto set = [&](const Leg& l, int k, int c) {
+    out[static_cast<std::size_t>(l.actuator[static_cast<std::size_t>(k)])] = c;
+  };
   // one step toward `goal` unless within 0.04 rad: a band wider than a step, so that a servo
   // whose angle sags under load behind its target settles instead of dithering
   const auto toward = [&](const Leg& l, int k, double goal) {
@@ -411,7 +423,7 @@ void ReflexCrawl::commands(const std::vector<double>& readings, std::vector<int>
     set(l, k, a < goal - 0.04 ? 1 : a > goal + 0.04 ? -1 : 0);
   };
   const double tolerance = 0.5 * 0.05 / (r_.front_front - r_.front_back);  // half a step of u
-  const auto forward = [](const Leg& l) { return l.front ? 1 : -1; };       // J1's sign toward u = 1
+  const auto forward = [](const Leg& l) { return l.front ? 1 : -1; };      // J1's sign toward u = 1
   // the swinging leg: the most bent knee past the stance's band (a knee within it is straight)
   // kReach: how far past the stand a knee may straighten to reach the floor (0.12 rad keeps it
   // 0.05 rad inside rule 2's J3 range, which starts at 0.349)
@@ -449,7 +461,8 @@ void ReflexCrawl::commands(const std::vector<double>& readings, std::vector<int>
   const bool left_next = legs_[next].left;
   // the surge: a front leg's swing starts `surge` of its stride early, so the trunk stands
   // further back (off the heavy head) while a front paw is up
-  const bool next_at_back = progress(legs_[next], raw) <= (legs_[next].front ? r_.surge : 0.0) + tolerance;
+  const bool next_at_back =
+      progress(legs_[next], raw) <= (legs_[next].front ? r_.surge : 0.0) + tolerance;
   // a paw still up after its swing reaches down: the knee straightens past the stand until the
   // paw touches (the next leg, at the back of its stride, is lifting instead)
   bool down = true;

@@ -172,8 +172,8 @@ void crawl_commands(const std::vector<double>& goals, const std::vector<double>&
 // - else, once every paw is down and the J2s have swayed the trunk away
 //   from the side of the next leg (the one after the most forward leg in the order LF, RH, RF,
 //   LH; of legs within `tie` of the most forward u, the last in that order): if the next leg is
-//   at u <= 0 (a front leg at u <= `surge`) its knee starts to bend (its swing), otherwise every J1 steps back one step (the
-//   trunk advances on four paws).
+//   at u <= 0 (a front leg at u <= `surge`) its knee starts to bend (its swing), otherwise every J1
+//   steps back one step (the trunk advances on four paws).
 // So a front lift is always followed by a hind one (rule 4), from the stand on: there the legs
 // swing up to u = 1/4, 1/2, 3/4, 1 in turn, and from then on each swing follows a quarter
 // stride of the trunk.
@@ -213,7 +213,8 @@ class ReflexCrawl {
 // Runs `policy` (tick, every device's reading at its start, commands out) from Sony's stand for
 // `seconds`, judged by the walk's four rules on switches debounced over `paw_debounce_ticks`.
 using Policy = std::function<void(int, const std::vector<double>&, std::vector<int>&)>;
-CrawlOutcome run_policy(const RobotDescription& robot, const std::shared_ptr<const physics::RobotModel>& model,
+CrawlOutcome run_policy(const RobotDescription& robot,
+                        const std::shared_ptr<const physics::RobotModel>& model,
                         const Policy& policy, int paw_debounce_ticks, double seconds,
                         const physics::WorldSettings& settings, bool trace = false);
 

@@ -489,7 +489,8 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
     if (ranked) *ranked = shaped / static_cast<double>(results.size());
     return f / static_cast<double>(results.size());
   };
-  const auto team_fitness = [&](const EvaluationRequest& team, const std::vector<EpisodeStart>& episodes) {
+  const auto team_fitness = [&](const EvaluationRequest& team,
+                                const std::vector<EpisodeStart>& episodes) {
     return team_fitnesses(team, episodes, nullptr);
   };
   const auto champion_now = [&](int generation) {

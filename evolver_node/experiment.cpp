@@ -315,9 +315,10 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        sh.pose());
     }
     if (e.task().rule_switch_size() > 0 && sh.soft_rules_weight() > 0) {
-      throw InputError(file, at + "soft_rules_weight",
-                       "set beside task.rule_switch (soft rules judge every rule, switched on or not)",
-                       str(sh.soft_rules_weight()));
+      throw InputError(
+          file, at + "soft_rules_weight",
+          "set beside task.rule_switch (soft rules judge every rule, switched on or not)",
+          str(sh.soft_rules_weight()));
     }
     if (needs_pose && fitness_shaping(e, robot)->joints.empty()) {
       throw InputError(file, at + "pose",

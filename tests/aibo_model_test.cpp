@@ -488,12 +488,14 @@ TEST(AiboModel, ScriptedStandUpFromLying) {
 // on the compliant, interpolated Aibo it keeps every rule for 20 s on switches debounced over 2
 // ticks (0.346 m measured).
 TEST(AiboModel, AReflexCrawlKeepsTheRulesWithoutAClock) {
-  const RobotDescription robot = load_robot(default_robots_root(), "aibo_ers7_soft_paws_interpolated");
+  const RobotDescription robot =
+      load_robot(default_robots_root(), "aibo_ers7_soft_paws_interpolated");
   const auto model = build_robot_model(robot);
   const scripted::ReflexCrawl crawl(robot, scripted::Reflex{});
   std::vector<std::string> swings;  // the leg of each swing's start (its knee's first bend)
   bool sensors_only = true;
-  const scripted::Policy policy = [&](int, const std::vector<double>& raw, std::vector<int>& commands) {
+  const scripted::Policy policy = [&](int, const std::vector<double>& raw,
+                                      std::vector<int>& commands) {
     crawl.commands(raw, commands);
     std::vector<double> moved = raw;  // the actuators' readings (their targets) changed
     for (std::size_t i = 0; i < moved.size(); ++i) {
@@ -504,15 +506,16 @@ TEST(AiboModel, AReflexCrawlKeepsTheRulesWithoutAClock) {
     sensors_only = sensors_only && again == commands;
     for (const std::string leg : {"lf", "rh", "rf", "lh"}) {
       const double knee = raw[static_cast<std::size_t>(robot.device_index(leg + "_j3_angle"))];
-      if (commands[static_cast<std::size_t>(robot.device_index(leg + "_j3"))] == 1 && knee < 0.5236 + 0.06 &&
-          (swings.empty() || swings.back() != leg)) {
+      if (commands[static_cast<std::size_t>(robot.device_index(leg + "_j3"))] == 1 &&
+          knee < 0.5236 + 0.06 && (swings.empty() || swings.back() != leg)) {
         swings.push_back(leg);
       }
     }
   };
   const scripted::CrawlOutcome o = scripted::run_policy(robot, model, policy, 2, 20.0, kSettings);
-  std::printf("reflex crawl: %.3f m in %.2f s, lifts lf %zu rf %zu lh %zu rh %zu, %zu swings\n", o.forward_m,
-              o.seconds, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2], o.paw_lifts[3], swings.size());
+  std::printf("reflex crawl: %.3f m in %.2f s, lifts lf %zu rf %zu lh %zu rh %zu, %zu swings\n",
+              o.forward_m, o.seconds, o.paw_lifts[0], o.paw_lifts[1], o.paw_lifts[2],
+              o.paw_lifts[3], swings.size());
   EXPECT_TRUE(sensors_only);
   EXPECT_FALSE(o.broken) << o.broken->reason;
   EXPECT_GT(o.forward_m, 0.3);

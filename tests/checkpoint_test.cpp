@@ -263,7 +263,8 @@ TEST_F(CheckpointTest, AShapedRuleScheduleMeasuresItsChampionAgainAndItReplays) 
   schema::Champion champion;
   parse_text_proto(run / "champion.pbtxt", champion);
   EXPECT_EQ(champion.rules(), 3u) << "rules 1 and 2 were on at the end";
-  ASSERT_EQ(testing::run_command({evolver(), "evaluate", "--inprocess", "--champion", (run / "champion.pbtxt").string()},
+  ASSERT_EQ(testing::run_command({evolver(), "evaluate", "--inprocess", "--champion",
+                                  (run / "champion.pbtxt").string()},
                                  out),
             0)
       << out;

@@ -586,7 +586,9 @@ TEST(ExperimentTest, TheRuleScheduleRunsBesideCreditsWithoutAPose) {
   shaping->add_ihu_credit(r, broke);
   EXPECT_DOUBLE_EQ(broke[static_cast<std::size_t>(lf_j1)], 4 * (0.5 - 1));
 
-  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) { return refusal_of(e, aibo, set); };
+  const auto refusal = [&](const std::function<void(schema::Experiment&)>& set) {
+    return refusal_of(e, aibo, set);
+  };
   EXPECT_EQ(refusal([](schema::Experiment&) {}), "");
   EXPECT_NE(refusal([](schema::Experiment& k) {
               k.mutable_task()->mutable_shaping()->set_pose("stand");

@@ -128,7 +128,8 @@ TEST(FarmTest, KilledIhuBridgeAndEvolverLeaveTheChampionUnchanged) {
                    .empty())
       << text;
 
-  ASSERT_EQ(evolve.wait(testing::scaled(std::chrono::milliseconds(180000))), 0) << testing::read_text(log);
+  ASSERT_EQ(evolve.wait(testing::scaled(std::chrono::milliseconds(180000))), 0)
+      << testing::read_text(log);
   text = testing::read_text(log);
   EXPECT_NE(text.find("gen   50/50"), std::string::npos) << text;
   EXPECT_EQ(testing::read_text(run / "champion.pbtxt"), testing::read_text(dir / "reference/champion.pbtxt"));
@@ -161,8 +162,10 @@ TEST(FarmTest, ExperimentsSharingADomainNeverUseEachOthersSocieties) {
   Child b({script("evolve.sh"), "--config", config.string(), "--domain", domain, "--run-dir", (dir / "b").string(),
            "--", "--seed", "5"},
           dir / "b.log");
-  ASSERT_EQ(a.wait(testing::scaled(std::chrono::milliseconds(180000))), 0) << testing::read_text(dir / "a.log");
-  ASSERT_EQ(b.wait(testing::scaled(std::chrono::milliseconds(180000))), 0) << testing::read_text(dir / "b.log");
+  ASSERT_EQ(a.wait(testing::scaled(std::chrono::milliseconds(180000))), 0)
+      << testing::read_text(dir / "a.log");
+  ASSERT_EQ(b.wait(testing::scaled(std::chrono::milliseconds(180000))), 0)
+      << testing::read_text(dir / "b.log");
   for (const char* run : {"a", "b"}) {
     const auto reference = dir / (std::string("reference_") + run);
     EXPECT_EQ(testing::read_text(dir / run / "champion.pbtxt"), testing::read_text(reference / "champion.pbtxt")) << run;

@@ -33,7 +33,8 @@ inline double time_scale() {
   return scale >= 1.0 ? scale : 1.0;
 }
 inline std::chrono::milliseconds scaled(std::chrono::milliseconds timeout) {
-  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(timeout.count()) * time_scale()));
+  return std::chrono::milliseconds(
+      static_cast<long long>(static_cast<double>(timeout.count()) * time_scale()));
 }
 
 inline std::filesystem::path source_dir() {
