@@ -173,6 +173,53 @@ void hill_climb(const ihu::RobotDescription& robot,
   print(best, best_outcome);
 }
 
+// The crawl with every joint's goal replaced by the first `harmonics` terms of its Fourier
+// series over one full cycle (after the growth from the stand, which scales it as the script
+// does): how smooth a goal may be and still keep the rules, the smoothness a clock of a few
+// hidden units and a tracker can give (docs/walk.md, "Cloning them").
+CrawlOutcome run_harmonic(const ihu::RobotDescription& robot, const std::shared_ptr<const ihu::physics::RobotModel>& model,
+                          const Crawl& c, int harmonics, double seconds, bool trace) {
+  constexpr double kPi = 3.14159265358979323846;
+  const ihu::scripted::CrawlScript script(robot, c, settings.control_period_s);
+  const int cycle = static_cast<int>(std::lround(c.cycle_s / settings.control_period_s));
+  const int grown = static_cast<int>(std::ceil(c.grow_cycles * cycle));
+  const std::size_t n = robot.devices.size();
+  std::vector<double> goal, stand(n, NAN), mean(n, 0.0);
+  std::vector<std::vector<double>> cosine(n, std::vector<double>(static_cast<std::size_t>(harmonics) + 1, 0.0)),
+      sine = cosine;
+  script.goals(0, stand);  // at tick 0 the growth is 0: Sony's stand
+  for (int k = 0; k < cycle; ++k) {
+    script.goals(grown + k, goal);
+    const double phase = 2 * kPi * k / cycle;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isnan(goal[i])) continue;
+      mean[i] += goal[i] / cycle;
+      for (int h = 1; h <= harmonics; ++h) {
+        cosine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::cos(h * phase) / cycle;
+        sine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::sin(h * phase) / cycle;
+      }
+    }
+  }
+  std::vector<double> target(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) target[i] = std::isnan(stand[i]) ? 0.0 : stand[i];
+  const ihu::scripted::Policy smooth = [&](int t, const std::vector<double>&, std::vector<int>& commands) {
+    const double grow = c.grow_cycles > 0 ? std::min(1.0, static_cast<double>(t) / grown) : 1.0;
+    const double phase = 2 * kPi * (t - grown) / cycle;
+    std::vector<double> g(n, NAN);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isnan(stand[i])) continue;
+      double v = mean[i];
+      for (int h = 1; h <= harmonics; ++h) {
+        v += cosine[i][static_cast<std::size_t>(h)] * std::cos(h * phase) + sine[i][static_cast<std::size_t>(h)] * std::sin(h * phase);
+      }
+      g[i] = stand[i] + grow * (v - stand[i]);
+    }
+    ihu::scripted::crawl_commands(g, target, commands);
+    for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
+  };
+  return ihu::scripted::run_policy(robot, model, smooth, c.paw_debounce_ticks, seconds, settings, trace);
+}
+
 bool parse_pair(const std::string& text, double& a, double& b) {
   char tail = 0;
   return std::sscanf(text.c_str(), "%lf,%lf%c", &a, &b, &tail) == 2 && a < b;
@@ -188,6 +235,7 @@ int main(int argc, char** argv) {
   double seconds = 20;
   bool scan = false, trace = false;
   int probe_steps = 0;
+  int harmonics = 0;
   int climb = 0;
   unsigned climb_seed = 1;
   double climb_scale = 1;
@@ -250,6 +298,9 @@ int main(int argc, char** argv) {
   cli.add_option("--paw-damping", paw_damping, "compliant paw pads: contact damping (N s/m)");
   cli.add_option("--probe", probe_steps,
                  "from the stand, step each servo alone N x 0.05 rad and report lost paw contacts");
+  cli.add_option("--harmonics", harmonics,
+                 "the crawl with every joint's goal smoothed to the first N terms of its Fourier series")
+      ->check(CLI::Range(1, 25));
   ihu::scripted::Reflex reflex;
   bool use_reflex = false;
   std::string reflex_front = "-0.3,0", reflex_rear = "-0.2,0.03";
@@ -390,6 +441,11 @@ int main(int argc, char** argv) {
         1e3 * o.forward_m / o.seconds, 1e3 * o.mean_height_m, o.paw_lifts[0], o.paw_lifts[1],
         o.paw_lifts[2], o.paw_lifts[3], o.steps,
         o.broken ? o.broken->reason.c_str() : "every rule kept");
+    return 0;
+  }
+  if (harmonics > 0) {
+    std::printf("%d harmonics: ", harmonics);
+    print(c, run_harmonic(robot, model, c, harmonics, seconds, trace));
     return 0;
   }
   if (!scan) {
