@@ -443,7 +443,7 @@ int main(int argc, char** argv) {
         o.broken ? o.broken->reason.c_str() : "every rule kept");
     return 0;
   }
-  if (harmonics > 0) {
+  if (harmonics > 0 && !scan) {
     std::printf("%d harmonics: ", harmonics);
     print(c, run_harmonic(robot, model, c, harmonics, seconds, trace));
     return 0;
@@ -454,8 +454,10 @@ int main(int argc, char** argv) {
   }
   std::optional<std::pair<Crawl, CrawlOutcome>> best;
   int kept = 0, tried = 0;
+  int gaits = 0;  // kept every rule and lifted every paw at least 5 times
   auto judge = [&](const Crawl& v) {
-    const CrawlOutcome o = run(robot, model, v, seconds);
+    const CrawlOutcome o = harmonics > 0 ? run_harmonic(robot, model, v, harmonics, seconds, false) : run(robot, model, v, seconds);
+    if (!o.broken && *std::min_element(o.paw_lifts.begin(), o.paw_lifts.end()) >= 5) ++gaits;
     ++tried;
     print(v, o);
     if (!o.broken) {
@@ -466,7 +468,8 @@ int main(int argc, char** argv) {
   for (const Crawl& v : c.cartesian ? ihu::scripted::cartesian_scan(c) : ihu::scripted::joint_ramp_scan(c)) {
     judge(v);
   }
-  std::printf("scan: %d of %d variants kept every rule for %.0f s\n", kept, tried, seconds);
+  std::printf("scan: %d of %d variants kept every rule for %.0f s, %d of them lifting every paw at least 5 times\n",
+              kept, tried, seconds, gaits);
   if (best) {
     std::printf("fastest: ");
     print(best->first, best->second);
