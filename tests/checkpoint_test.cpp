@@ -96,7 +96,13 @@ void run_with_kills(const fs::path& config, const fs::path& run, const fs::path&
           std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 900)(rng)));
       if (child.running()) {
         ::kill(child.pid(), SIGKILL);
-        ASSERT_EQ(child.wait(10s), -SIGKILL);
+        const int status = child.wait(10s);
+        if (status == 0) {
+          // the run finished between the check and the kill: it ended, not killed
+          done = true;
+          break;
+        }
+        ASSERT_EQ(status, -SIGKILL) << testing::read_text(log);
         ++kills;
         const std::string csv = testing::read_text(run / "generations.csv");
         std::printf("killed attempt %d with %ld generation line(s) written\n", attempt,
