@@ -42,8 +42,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,7 @@
 #include "evolver_node/esp/rng.hpp"
 #include "evolver_node/experiment.hpp"
 #include "evolver_node/farm.hpp"
+#include "evolver_node/optimizer/cmaes.hpp"
 #include "physics_node/physics_bridge.hpp"
 #include "physics_node/robot_model.hpp"
 #include "physics_node/world.hpp"
@@ -101,7 +105,8 @@ std::vector<double> scripted_outputs(const ihu::RobotDescription& robot, const s
 // actuator reads its target), so that a state a cloned society visits can be labelled too.
 class Expert {
  public:
-  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e, bool reflex)
+  Expert(const ihu::RobotDescription& robot, const ihu::schema::Experiment& e, bool reflex,
+         const std::optional<ihu::scripted::Crawl>& crawl = std::nullopt, int harmonics = 0)
       : robot_(robot) {
     if (e.task().name() == "walk" && reflex) {
       reflex_ = std::make_unique<ihu::scripted::ReflexCrawl>(robot, ihu::scripted::Reflex{});
@@ -114,12 +119,17 @@ class Expert {
           e.task().contact_debounce_ticks() <= 1           ? ihu::scripted::raw_switch_crawl()
           : robot.spec.servo_model().interpolate_targets() ? ihu::scripted::interpolated_crawl()
                                                            : ihu::scripted::debounced_crawl();
+      if (crawl) c = *crawl;
       c.paw_debounce_ticks = e.task().contact_debounce_ticks();
       cycle_s_ = c.cycle_s;
       grow_cycles_ = c.grow_cycles;
-      crawl_ = std::make_unique<ihu::scripted::CrawlScript>(robot, c, e.control_period_s());
-      char text[80];
-      std::snprintf(text, sizeof text, "the crawl of docs/walk.md (cycle %.4f s)", c.cycle_s);
+      crawl_ =
+          std::make_unique<ihu::scripted::SmoothedGoals>(robot, c, e.control_period_s(), harmonics);
+      char text[120];
+      std::snprintf(text, sizeof text, "the crawl of docs/walk.md (cycle %.4f s%s)", c.cycle_s,
+                    harmonics > 0
+                        ? (", goals cut to " + std::to_string(harmonics) + " harmonic(s)").c_str()
+                        : "");
       what_ = text;
       return;
     }
@@ -146,6 +156,9 @@ class Expert {
     ihu::scripted::crawl_commands(goals, raw, c);
     return c;
   }
+  // the clocked crawl's goal angles at tick t (NaN where it leaves a device alone)
+  void goals(int t, std::vector<double>& out) const { crawl_->goals(t, out); }
+  bool clocked() const { return crawl_ != nullptr; }
   const std::string& what() const { return what_; }
   double cycle_s() const { return cycle_s_; }
   double grow_cycles() const { return grow_cycles_; }
@@ -153,7 +166,7 @@ class Expert {
  private:
   const ihu::RobotDescription& robot_;
   std::vector<double> stand_;
-  std::unique_ptr<ihu::scripted::CrawlScript> crawl_;
+  std::unique_ptr<ihu::scripted::SmoothedGoals> crawl_;
   std::unique_ptr<ihu::scripted::ReflexCrawl> reflex_;
   std::string what_;
   double cycle_s_ = 0, grow_cycles_ = 0;
@@ -441,6 +454,358 @@ void fit_clocked(std::vector<double>& w, const ihu::NetworkShape& shape, const C
   for (Eigen::Index k = 0; k < K; ++k) w[static_cast<std::size_t>(k * genes + out_at)] = vcm(k, 0);
 }
 
+// --hand-built: a society built, not fitted to commands, to show whether the architecture can
+// express a clocked crawl at all. Every actuator IHU's eight recurrent hidden units:
+// - units 0-2, the clock (Clock above);
+// - unit 3, "on": logistic(30), 1 from tick 0 on; read through the recurrent weights it is 0 at
+//   tick 0 (the reset state) and 1 after, and the output reads it as its bias;
+// - units 4-6, phase features f_k(t) = logistic(B_k . clock(t-1) + b_k);
+// - unit 7, the tracker: u = logistic(K (g - h)), where g, the goal angle, is alpha . [clock,
+//   on, features](t-1) + c, and h is what the IHU hears of its joint: the angle its sensor IHU
+//   said at t-1 plus its own last command's step (its own slot: level 0, 1/2, 1 for down, hold,
+//   up); the output logistic(2A u - A on) steps up beyond g - h > deadband, down below
+//   -deadband, and holds between (K sets that deadband, the thresholds being exact).
+// alpha, c, B and b are fitted (fit_goal) to the intervals that give a demonstration's commands
+// on what the IHU heard in it. Every sensor IHU relays its own reading (relay_sensor).
+struct GoalFit {
+  std::array<std::array<double, 3>, 3> B{};
+  std::array<double, 3> b{};
+  std::array<double, 7> alpha{};  // clock 0-2, on, features 0-2
+  double c = 0;
+};
+
+// What the goal reads at tick t: the clock, "on" and the features at t-1 (the features read the
+// clock at t-2); all 0 at tick 0, a network's reset state.
+std::array<double, 7> goal_inputs(const GoalFit& g, const std::vector<std::array<double, 3>>& clock,
+                                  int t) {
+  std::array<double, 7> p{};
+  if (t < 1) return p;
+  for (std::size_t k = 0; k < 3; ++k) p[k] = clock[static_cast<std::size_t>(t - 1)][k];
+  p[3] = 1;
+  for (std::size_t k = 0; k < 3; ++k) {
+    double z = g.b[k];
+    for (std::size_t j = 0; j < 3 && t >= 2; ++j)
+      z += g.B[k][j] * clock[static_cast<std::size_t>(t - 2)][j];
+    p[4 + k] = 1.0 / (1.0 + std::exp(-z));
+  }
+  return p;
+}
+
+double fitted_goal(const GoalFit& g, const std::vector<std::array<double, 3>>& clock, int t) {
+  const std::array<double, 7> p = goal_inputs(g, clock, t);
+  double y = g.c;
+  for (std::size_t k = 0; k < 7; ++k) y += g.alpha[k] * p[k];
+  return y;
+}
+
+// Fits the goal to intervals: at tick t it must lie in [lo[t], hi[t]] (normalised; +-inf for a
+// one-sided bound), by full-batch Adam on the squared excess beyond each bound drawn in by
+// `margin`, from `restarts` random starts; the fit with the fewest ticks outside their interval.
+GoalFit fit_goal(const std::vector<std::array<double, 3>>& clock, const std::vector<double>& lo,
+                 const std::vector<double>& hi, double margin, ihu::esp::Rng& rng, int epochs,
+                 int restarts, int& outside) {
+  constexpr std::size_t kParams = 20;  // alpha 7, c, b 3, B 9
+  GoalFit best;
+  outside = static_cast<int>(lo.size()) + 1;
+  const int m = static_cast<int>(lo.size());
+  const auto mid = [&](int t) {
+    const double l = lo[static_cast<std::size_t>(t)], h = hi[static_cast<std::size_t>(t)];
+    return std::isfinite(l) && std::isfinite(h) ? 0.5 * (l + h) : std::isfinite(l) ? l : h;
+  };
+  double level = 0;
+  for (int t = 1; t < m; ++t) level += mid(t) / (m - 1);
+  for (int r = 0; r < restarts; ++r) {
+    GoalFit g;
+    for (auto& row : g.B) {
+      for (double& x : row) x = rng.uniform(-6, 6);
+    }
+    for (double& x : g.b) x = rng.uniform(-3, 3);
+    g.c = mid(0);
+    g.alpha[3] = level - g.c;
+    std::array<double*, kParams> param{};
+    for (std::size_t k = 0; k < 7; ++k) param[k] = &g.alpha[k];
+    param[7] = &g.c;
+    for (std::size_t k = 0; k < 3; ++k) param[8 + k] = &g.b[k];
+    for (std::size_t k = 0; k < 3; ++k) {
+      for (std::size_t j = 0; j < 3; ++j) param[11 + 3 * k + j] = &g.B[k][j];
+    }
+    std::array<double, kParams> m1{}, m2{};
+    const double rate = 0.003, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+    for (int epoch = 1; epoch <= epochs; ++epoch) {
+      std::array<double, kParams> grad{};
+      for (int t = 0; t < m; ++t) {
+        const std::array<double, 7> p = goal_inputs(g, clock, t);
+        double y = g.c;
+        for (std::size_t k = 0; k < 7; ++k) y += g.alpha[k] * p[k];
+        const double low = lo[static_cast<std::size_t>(t)] + margin,
+                     high = hi[static_cast<std::size_t>(t)] - margin;
+        double e = y < low ? y - low : y > high ? y - high : 0.0;
+        if (e == 0.0) continue;
+        e *= 2.0 / m;
+        for (std::size_t k = 0; k < 7; ++k) grad[k] += e * p[k];
+        grad[7] += e;
+        if (t < 1) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double f = p[4 + k], d = e * g.alpha[4 + k] * f * (1 - f);
+          grad[8 + k] += d;
+          for (std::size_t j = 0; j < 3 && t >= 2; ++j)
+            grad[11 + 3 * k + j] += d * clock[static_cast<std::size_t>(t - 2)][j];
+        }
+      }
+      const double c1 = 1 - std::pow(beta1, epoch), c2 = 1 - std::pow(beta2, epoch);
+      for (std::size_t q = 0; q < kParams; ++q) {
+        m1[q] = beta1 * m1[q] + (1 - beta1) * grad[q];
+        m2[q] = beta2 * m2[q] + (1 - beta2) * grad[q] * grad[q];
+        *param[q] -= rate * (m1[q] / c1) / (std::sqrt(m2[q] / c2) + eps);
+      }
+    }
+    int out = 0;
+    for (int t = 0; t < m; ++t) {
+      const double y = fitted_goal(g, clock, t);
+      out += y < lo[static_cast<std::size_t>(t)] || y > hi[static_cast<std::size_t>(t)] ? 1 : 0;
+    }
+    if (out < outside) {
+      outside = out;
+      best = g;
+    }
+  }
+  return best;
+}
+
+struct Tracker {
+  double deadband_rad = 0.025, output_gain = 4;
+  // the angle heard is a tick old, from before the IHU's last command: add that command's step
+  // (the IHU hears its own last output in its own slot) so that it tracks its servo's target
+  bool own_command = true;
+  double step_rad = 0.05;
+  // the tracker's slope (per rad) that puts the output's thresholds at +-deadband: the output
+  // steps up when 2A u - A > ln 2, i.e. u > 1/2 + ln(2) / (2A)
+  double gain_per_rad() const {
+    const double u = 0.5 + std::log(2.0) / (2 * output_gain);
+    return std::log(u / (1 - u)) / deadband_rad;
+  }
+};
+
+// An actuator IHU's weights (its own input `self`): the clock, "on", the features and the
+// tracker of `g`, reading the angle its joint's sensor IHU (input `sensor`) says; `range` is that
+// sensor's (max - min), over which the IHUs' values are normalised.
+std::vector<double> hand_built_actuator(const ihu::NetworkShape& shape, const Clock& clock,
+                                        const GoalFit& g, int self, int sensor, double range,
+                                        const Tracker& tr) {
+  std::vector<double> w(static_cast<std::size_t>(shape.weight_count()), 0.0);
+  clock.write(w, shape);
+  const int n = shape.inputs, genes = shape.neuron_genes(), out_at = genes - 1;
+  const auto unit = [&](int k) { return w.data() + static_cast<std::ptrdiff_t>(k) * genes; };
+  unit(3)[n] = 30;  // on
+  unit(3)[out_at] = -tr.output_gain;
+  for (std::size_t k = 0; k < 3; ++k) {
+    double* u = unit(4 + static_cast<int>(k));
+    u[n] = g.b[k];
+    for (std::size_t j = 0; j < 3; ++j) u[n + 1 + static_cast<int>(j)] = g.B[k][j];
+  }
+  // K (g - h) in normalised units: g = alpha . h(t-1) + c, h = angle + step (2 own - 1) / range
+  const double K = tr.gain_per_rad() * range, step = tr.step_rad / range;
+  double* u = unit(7);
+  u[sensor] = -K;
+  u[n] = K * g.c;
+  for (int j = 0; j < 7; ++j) u[n + 1 + j] = K * g.alpha[static_cast<std::size_t>(j)];
+  if (tr.own_command) {
+    u[self] = -K * 2 * step;
+    u[n] += K * step;
+  }
+  u[out_at] = 2 * tr.output_gain;
+  return w;
+}
+
+// A sensor IHU's weights relaying its own reading (input `self`), and how many of its levels
+// come out exact and the worst error in levels.
+struct Relay {
+  std::vector<double> weights;
+  int exact = 0, levels = 0, worst = 0;
+  int run_from = 0, run_to = -1;  // the longest run of levels all exact
+};
+Relay relay_sensor(const ihu::NetworkShape& shape, const DeviceInfo& d, int self) {
+  const int steps = ihu::sensor_steps(d), h = shape.hidden, n = shape.inputs,
+            genes = shape.neuron_genes();
+  const auto logistic = [](double z) { return 1.0 / (1.0 + std::exp(-z)); };
+  Eigen::VectorXd s(steps + 1);
+  for (int l = 0; l <= steps; ++l) s(l) = static_cast<double>(l) / steps;
+  Relay best;
+  // the units' slope and the span of their centres, tried on a grid; for each, the output
+  // weights by least squares on logit(s), then Gauss-Newton on the output's own error
+  for (const double slope : {2.0, 3.0, 4.0, 6.0, 8.0}) {
+    for (const double lo : {-1.0, -0.5, -0.2}) {
+      for (const double hi : {1.2, 1.5, 2.0}) {
+        const auto centre = [&](int k) { return lo + (hi - lo) * k / (h - 1); };
+        Eigen::MatrixXd H(steps + 1, h);
+        Eigen::VectorXd z(steps + 1);
+        for (int l = 0; l <= steps; ++l) {
+          for (int k = 0; k < h; ++k) H(l, k) = logistic(slope * (s(l) - centre(k)));
+          const double clipped = std::clamp(s(l), 0.3 / steps, 1 - 0.3 / steps);
+          z(l) = std::log(clipped / (1 - clipped));
+        }
+        Eigen::VectorXd v = H.colPivHouseholderQr().solve(z);
+        for (int it = 0; it < 30; ++it) {
+          const Eigen::VectorXd o = (H * v).unaryExpr(logistic);
+          const Eigen::VectorXd slope_o = o.cwiseProduct(Eigen::VectorXd::Ones(steps + 1) - o);
+          const Eigen::MatrixXd J = slope_o.asDiagonal() * H;
+          // a little ridge keeps the weights of nearly collinear units from growing huge
+          const Eigen::MatrixXd normal = J.transpose() * J + 1e-9 * Eigen::MatrixXd::Identity(h, h);
+          const Eigen::VectorXd step = normal.ldlt().solve(J.transpose() * (s - o) - 1e-9 * v);
+          if (!step.allFinite()) break;
+          v += step;
+        }
+        Relay r;
+        r.weights.assign(static_cast<std::size_t>(shape.weight_count()), 0.0);
+        for (int k = 0; k < h; ++k) {
+          double* u = r.weights.data() + static_cast<std::ptrdiff_t>(k) * genes;
+          u[self] = slope;
+          u[n] = -slope * centre(k);
+          u[genes - 1] = v(k);
+        }
+        ihu::Network net(shape, r.weights);
+        std::vector<double> input(static_cast<std::size_t>(n), 0.0);
+        int run = 0;
+        for (int l = 0; l <= steps; ++l) {
+          net.reset();
+          input[static_cast<std::size_t>(self)] = s(l);
+          const double said = ihu::quantise_sensor_output(d, net.activate(input));
+          const int off = static_cast<int>(std::lround(std::abs(said * steps - l)));
+          r.exact += off == 0 ? 1 : 0;
+          r.worst = std::max(r.worst, off);
+          ++r.levels;
+          run = off == 0 ? run + 1 : 0;
+          if (run > r.run_to - r.run_from + 1) {
+            r.run_from = l - run + 1;
+            r.run_to = l;
+          }
+        }
+        const int best_run = best.run_to - best.run_from, this_run = r.run_to - r.run_from;
+        if (this_run > best_run || (this_run == best_run && r.exact > best.exact)) best = r;
+      }
+    }
+  }
+  return best;
+}
+
+// --search: CMA-ES (separable, evolver_node/optimizer/cmaes.hpp) over the hand-built
+// society's free parameters only, every tracking actuator's goal (alpha, c, b, B: 20 numbers),
+// from the construction's; the clocks, the "on" units, the trackers' gains and the relays stay as
+// built, so that no trial detunes a clock or a relay. Each trial is one episode of the
+// in-process society; its score, to maximise, asks for the bar in order: the share of
+// the 20 s every rule was kept, then (all kept) the least-stepping paw's steps up to 5 (on the
+// rules' debounced switches), then the distance forward over 0.3 m (15 mm/s).
+struct GoalSearch {
+  int generations = 0, population = 20;
+  double sigma = 0.003;
+  uint64_t seed = 1;
+  uint32_t ticks = 625;  // the episode's
+  std::filesystem::path csv;
+};
+
+double search_score(const ihu::EpisodeResult& r, uint32_t ticks) {
+  const bool kept = r.measurement("broken_rule", 0) <= 0;
+  double score = std::min(1.0, static_cast<double>(r.ticks) / ticks);
+  if (!kept) return score;
+  double least = INFINITY;
+  for (const char* paw : {"steps_lf_paw", "steps_rf_paw", "steps_lh_paw", "steps_rh_paw"}) {
+    least = std::min(least, r.measurement(paw, 0));
+  }
+  return score + std::min(least, 5.0) / 5.0 + std::max(0.0, r.measurement("forward_m")) / 0.3;
+}
+
+std::array<double*, 20> goal_parameters(GoalFit& g) {
+  std::array<double*, 20> p{};
+  for (std::size_t k = 0; k < 7; ++k) p[k] = &g.alpha[k];
+  p[7] = &g.c;
+  for (std::size_t k = 0; k < 3; ++k) p[8 + k] = &g.b[k];
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t j = 0; j < 3; ++j) p[11 + 3 * k + j] = &g.B[k][j];
+  }
+  return p;
+}
+
+// Searches `fits` (the tracking actuators'), rebuilding an actuator's weights with `build`;
+// leaves the best society's weights in `weights` and the generation that found it in
+// `found_in`, and returns its episode.
+ihu::EpisodeResult search_goals(
+    int& found_in, const GoalSearch& search, std::vector<std::optional<GoalFit>>& fits,
+    std::vector<std::vector<double>>& weights,
+    const std::function<ihu::EpisodeResult(const std::vector<std::vector<double>>&)>& episode,
+    const std::function<std::vector<double>(std::size_t, const GoalFit&)>& build) {
+  std::vector<double> mean;
+  for (auto& f : fits) {
+    if (!f) continue;
+    for (double* x : goal_parameters(*f)) mean.push_back(*x);
+  }
+  ihu::optimizer::CmaesParams params;
+  params.covariance = ihu::optimizer::CmaesParams::Covariance::kSeparable;
+  params.population = search.population;
+  params.initial_sigma = search.sigma;
+  params.initial_mean = mean;
+  ihu::optimizer::Cmaes cmaes(params, ihu::optimizer::Genome::flat(static_cast<int>(mean.size())),
+                              search.seed);
+  std::printf("search: %s, seed %llu\n", cmaes.describe().c_str(),
+              static_cast<unsigned long long>(search.seed));
+  const auto society_of = [&](std::span<const double> x) {
+    std::vector<std::vector<double>> w = weights;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < fits.size(); ++i) {
+      if (!fits[i]) continue;
+      GoalFit g = *fits[i];
+      for (double* p : goal_parameters(g)) *p = x[at++];
+      w[i] = build(i, g);
+    }
+    return w;
+  };
+  std::FILE* csv = search.csv.empty() ? nullptr : std::fopen(search.csv.c_str(), "w");
+  if (csv != nullptr)
+    std::fprintf(csv,
+                 "generation,best_score,mean_score,kept,best_ever_score,best_ever_forward_m,best_"
+                 "ever_fitness\n");
+  double best_score = -1;
+  ihu::EpisodeResult best;
+  std::vector<std::vector<double>> best_weights = weights;
+  const uint32_t ticks = search.ticks;
+  for (int gen = 1; gen <= search.generations; ++gen) {
+    std::vector<double> scores;
+    int kept = 0;
+    for (int t = 0; t < cmaes.trial_count(); ++t) {
+      const auto w = society_of(cmaes.trial(t));
+      const ihu::EpisodeResult r = episode(w);
+      const double score = search_score(r, ticks);
+      kept += r.measurement("broken_rule", 0) <= 0 ? 1 : 0;
+      scores.push_back(score);
+      if (score > best_score) {
+        best_score = score;
+        best = r;
+        best_weights = w;
+        found_in = gen;
+      }
+    }
+    cmaes.tell(scores);
+    double mean_score = 0;
+    for (const double v : scores) mean_score += v / static_cast<double>(scores.size());
+    std::printf(
+        "search gen %3d: best %.4f mean %.4f, %d of %zu keep every rule; best ever %.4f (%.3f m, "
+        "steps lf %g rf %g lh %g rh %g)\n",
+        gen, *std::max_element(scores.begin(), scores.end()), mean_score, kept, scores.size(),
+        best_score, best.measurement("forward_m"), best.measurement("steps_lf_paw"),
+        best.measurement("steps_rf_paw"), best.measurement("steps_lh_paw"),
+        best.measurement("steps_rh_paw"));
+    std::fflush(stdout);
+    if (csv != nullptr) {
+      std::fprintf(csv, "%d,%.6f,%.6f,%d,%.6f,%.6f,%.17g\n", gen,
+                   *std::max_element(scores.begin(), scores.end()), mean_score, kept, best_score,
+                   best.measurement("forward_m"), best.fitness);
+      std::fflush(csv);
+    }
+  }
+  if (csv != nullptr) std::fclose(csv);
+  weights = best_weights;
+  return best;
+}
+
 // One closed-loop episode of the networks, as the society runs it (bridge_driver.cpp and
 // ihu_unit.cpp: at tick t every IHU hears o(t-1), a sensor IHU its quantised reading in its
 // own slot; the actuators' levels become commands), recording what was read and heard and,
@@ -507,7 +872,48 @@ int main(int argc, char** argv) {
   cli.add_option("--dagger", dagger, "DAgger rounds after the first fit")->check(CLI::Range(0, 1000));
   cli.add_option("--epochs", epochs, "Adam epochs per fit")->check(CLI::Range(1, 1000000));
   cli.add_option("--seed", seed, "the networks' initial weights")->check(ihu::kNonNegativeInteger);
-  bool reflex = false, with_clock = false, balance = false, heard_relays = false;
+  bool reflex = false, with_clock = false, balance = false, heard_relays = false,
+       hand_built = false;
+  int lead = 1;
+  Tracker tracker;
+  cli.add_flag(
+      "--hand-built", hand_built,
+      "walk: build the society instead of fitting it: a clock, phase features and a "
+      "tracker of the crawl's goal angle in every actuator IHU, a relay in every sensor IHU");
+  cli.add_option("--lead", lead,
+                 "--hand-built: the goal tracked is the crawl's this many ticks ahead")
+      ->check(CLI::Range(0, 10));
+  cli.add_option("--deadband", tracker.deadband_rad,
+                 "--hand-built: the tracker holds within this (rad)")
+      ->check(CLI::Range(0.0, 0.5));
+
+  bool no_own_command = false;
+  double margin_rad = 0.003;
+  cli.add_option("--margin", margin_rad,
+                 "--hand-built: fit each goal this far inside its interval (rad)")
+      ->check(CLI::Range(0.0, 0.05));
+  std::string crawl_text;
+  GoalSearch search;
+  int& search_generations = search.generations;
+  cli.add_option("--search", search.generations,
+                 "--hand-built: then this many generations of CMA-ES over the goals' parameters")
+      ->check(CLI::Range(0, 100000));
+  cli.add_option("--search-sigma", search.sigma, "--search: CMA-ES's initial step size")
+      ->check(CLI::Range(1e-9, 10.0));
+  cli.add_option("--search-population", search.population, "--search: trials per generation")
+      ->check(CLI::Range(2, 10000));
+  cli.add_option("--search-csv", search.csv, "--search: one line per generation here");
+  int harmonics = 0;
+  cli.add_option(
+         "--harmonics", harmonics,
+         "walk: the crawl's goals cut to this many Fourier terms per joint (0: the script's)")
+      ->check(CLI::Range(0, 100));
+  cli.add_option("--crawl", crawl_text,
+                 "walk: the clocked crawl to clone or build (crawl_bench's): cycle_s,front J1 back,"
+                 "front J1 front,rear J1 front,rear J1 back,lift,sway,surge (rad)");
+  cli.add_flag("--no-own-command", no_own_command,
+               "--hand-built: the tracker compares the goal with the heard angle alone, not "
+               "corrected by the IHU's own last command");
   cli.add_flag(
       "--heard-relays", heard_relays,
       "fit the actuators on what the fitted sensor IHUs say, not on the sensors' own levels");
@@ -523,6 +929,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& bad) {
     return ihu::command_line_exit(cli, bad);
   }
+  tracker.own_command = !no_own_command;
+  search.seed = seed;
   try {
     const auto root = ihu::default_robots_root();
     ihu::schema::Experiment experiment = ihu::evolver::load_experiment(experiment_file, root);
@@ -547,18 +955,51 @@ int main(int argc, char** argv) {
                             "--clock clones the clocked crawl: needs the walk, without --reflex",
                             experiment.task().name());
     }
+    if (hand_built && (reflex || with_clock || experiment.task().name() != "walk" ||
+                       experiment.network().kind() != ihu::schema::NetworkConfig::RECURRENT ||
+                       shape.hidden != 8)) {
+      throw ihu::InputError(experiment_file.string(), "network",
+                            "--hand-built builds the clocked crawl: needs the walk, recurrent "
+                            "networks of 8 hidden units, and neither --reflex nor --clock",
+                            ihu::schema::NetworkConfig::Kind_Name(experiment.network().kind()) +
+                                " of " + std::to_string(shape.hidden));
+    }
     if (with_clock && (experiment.network().kind() != ihu::schema::NetworkConfig::RECURRENT ||
                        shape.hidden <= Clock::kUnits)) {
       throw ihu::InputError(experiment_file.string(), "network.kind",
                             "--clock needs recurrent networks of more than 3 hidden units",
                             ihu::schema::NetworkConfig::Kind_Name(experiment.network().kind()));
     }
-    const Expert expert(robot, experiment, reflex);
+    std::optional<ihu::scripted::Crawl> crawl;
+    if (!crawl_text.empty()) {
+      ihu::scripted::Crawl c = ihu::scripted::interpolated_crawl();
+      char tail = 0;
+      if (std::sscanf(crawl_text.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf%c", &c.cycle_s,
+                      &c.front_back, &c.front_front, &c.rear_front, &c.rear_back, &c.lift, &c.sway,
+                      &c.surge, &tail) != 8 ||
+          !(c.cycle_s > 0) || !(c.front_back < c.front_front) || !(c.rear_front < c.rear_back)) {
+        throw ihu::InputError("command line", "--crawl",
+                              "eight numbers: cycle_s, front J1 back < front, rear J1 front < "
+                              "back, lift, sway, surge",
+                              crawl_text);
+      }
+      if (reflex || experiment.task().name() != "walk") {
+        throw ihu::InputError("command line", "--crawl",
+                              "a clocked crawl of the walk, without --reflex", crawl_text);
+      }
+      crawl = c;
+    }
+    if (harmonics > 0 && (reflex || experiment.task().name() != "walk")) {
+      throw ihu::InputError("command line", "--harmonics",
+                            "smooths a clocked crawl of the walk, without --reflex",
+                            std::to_string(harmonics));
+    }
+    const Expert expert(robot, experiment, reflex, crawl, harmonics);
     const double period_ticks = expert.cycle_s() / experiment.control_period_s();
     const Clock clock(period_ticks, expert.grow_cycles() * period_ticks);
     const std::vector<std::array<double, 3>> clock_states =
         clock.states(static_cast<int>(start.ticks));
-    if (with_clock) {
+    if (with_clock || hand_built) {
       std::printf(
           "clock: period %.4f ticks (the crawl's %.4f), theta %.6f; the timer crosses 1/2 at tick "
           "%d\n",
@@ -590,6 +1031,165 @@ int main(int argc, char** argv) {
                         : "");
       return std::string(text);
     };
+
+    if (hand_built) {
+      const int ticks = static_cast<int>(start.ticks);
+      ihu::esp::Rng rng(seed);
+      std::vector<std::vector<double>> weights(n);
+      std::vector<int> sensor_of(n, -1);  // each actuator's joint-angle sensor IHU
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < n && robot.devices[i].kind == DeviceKind::kActuator; ++j) {
+          if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
+              robot.spec.device(static_cast<int>(j)).joint() ==
+                  robot.spec.device(static_cast<int>(i)).joint()) {
+            sensor_of[i] = static_cast<int>(j);
+          }
+        }
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const DeviceInfo& d = robot.devices[i];
+        if (d.kind != DeviceKind::kSensor) continue;
+        const Relay r = relay_sensor(shape, d, static_cast<int>(i));
+        weights[i] = r.weights;
+        const double unit = (d.max - d.min) / ihu::sensor_steps(d);
+        std::printf(
+            "relay %-14s %d of %d levels exact, all from %.3f to %.3f; worst %d level(s) off\n",
+            d.name.c_str(), r.exact, r.levels, d.min + unit * r.run_from, d.min + unit * r.run_to,
+            r.worst);
+      }
+      // the demonstration: the crawl's goals tracked as the society's IHUs would track them, on
+      // what they hear: at tick t the angle its sensor IHU said at t-1 (relaying its reading of
+      // t-1) and its own command of t-1 (at tick 0 both are 0: the angle at its range's bottom,
+      // the command a step down; it holds)
+      std::vector<std::vector<double>> heard(static_cast<std::size_t>(ticks),
+                                             std::vector<double>(n, NAN));
+      std::vector<std::vector<int>> said(static_cast<std::size_t>(ticks), std::vector<int>(n, 0));
+      std::vector<double> previous;
+      std::vector<int> last(n, -1);
+      const ihu::scripted::Policy demonstration = [&](int t, const std::vector<double>& raw,
+                                                      std::vector<int>& c) {
+        std::vector<double> goal;
+        expert.goals(t, goal);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (sensor_of[i] < 0 || std::isnan(goal[i])) continue;
+          const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+          const double level =
+              t == 0 ? 0.0
+                     : ihu::quantise_sensor(s, previous[static_cast<std::size_t>(sensor_of[i])]);
+          const double h = s.min + (s.max - s.min) * level +
+                           (tracker.own_command ? tracker.step_rad * last[i] : 0.0);
+          // at tick 0, with nothing heard yet, it holds (the goal's "on" unit makes it so)
+          c[i] = t == 0                                ? 0
+                 : goal[i] - h > tracker.deadband_rad  ? 1
+                 : goal[i] - h < -tracker.deadband_rad ? -1
+                                                       : 0;
+          if (t < ticks) {
+            heard[static_cast<std::size_t>(t)][i] = h;
+            said[static_cast<std::size_t>(t)][i] = c[i];
+          }
+        }
+        previous = raw;
+        last = c;
+      };
+      const auto demo = ihu::scripted::run_policy(robot, model, demonstration,
+                                                  experiment.task().contact_debounce_ticks(),
+                                                  ticks * experiment.control_period_s(), settings);
+      std::printf(
+          "the demonstration (%s, its goals tracked on what the IHUs hear): %.3f m in %.2f s, "
+          "lifts lf %zu "
+          "rf %zu lh %zu rh %zu, %s\n",
+          expert.what().c_str(), demo.forward_m, demo.seconds, demo.paw_lifts[0], demo.paw_lifts[1],
+          demo.paw_lifts[2], demo.paw_lifts[3],
+          demo.broken ? demo.broken->reason.c_str() : "every rule kept");
+      const int shown = static_cast<int>(std::lround(demo.seconds / experiment.control_period_s()));
+      // each actuator's goal, fitted to the intervals that give the demonstration's commands on
+      // what it heard: above h + deadband for a step up, below h - deadband for a step down,
+      // within the deadband of h for a hold
+      int outside_total = 0;
+      std::vector<std::optional<GoalFit>> fits(n);  // each tracking actuator's goal
+      for (std::size_t i = 0; i < n; ++i) {
+        const DeviceInfo& d = robot.devices[i];
+        if (d.kind != DeviceKind::kActuator) continue;
+        if (sensor_of[i] < 0 || std::isnan(heard[0][i])) {
+          weights[i].assign(static_cast<std::size_t>(shape.weight_count()), 0.0);  // holds
+          continue;
+        }
+        const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+        const double range = s.max - s.min, band = tracker.deadband_rad;
+        std::vector<double> lo(static_cast<std::size_t>(shown)),
+            hi(static_cast<std::size_t>(shown));
+        for (int t = 0; t < shown; ++t) {
+          const double h = heard[static_cast<std::size_t>(t)][i];
+          const int c = said[static_cast<std::size_t>(t)][i];
+          lo[static_cast<std::size_t>(t)] =
+              c < 0 ? -INFINITY : ((c > 0 ? h + band : h - band) - s.min) / range;
+          hi[static_cast<std::size_t>(t)] =
+              c > 0 ? INFINITY : ((c < 0 ? h - band : h + band) - s.min) / range;
+        }
+        int outside = 0;
+        const GoalFit g =
+            fit_goal(clock_states, lo, hi, margin_rad / range, rng, epochs, 8, outside);
+        outside_total += outside;
+        int early = 0;  // of them, in the crawl's growth from the stand
+        const int growth = static_cast<int>(std::ceil(expert.grow_cycles() * period_ticks));
+        for (int t = 0; t < std::min(growth, shown); ++t) {
+          const double y = fitted_goal(g, clock_states, t);
+          early +=
+              y < lo[static_cast<std::size_t>(t)] || y > hi[static_cast<std::size_t>(t)] ? 1 : 0;
+        }
+        std::printf("goal  %-14s %d of %d ticks outside their interval (%d in the first %d)\n",
+                    d.name.c_str(), outside, shown, early, growth);
+        weights[i] =
+            hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i], range, tracker);
+        fits[i] = g;
+      }
+      std::vector<ihu::Network> networks;
+      for (std::size_t i = 0; i < n; ++i) networks.emplace_back(shape, weights[i]);
+      const Episode e =
+          closed_loop(robot, model, placement, settings, start.ticks, networks, expert);
+      const Episode ideal =
+          closed_loop(robot, model, placement, settings, start.ticks, networks, expert, true);
+      const ihu::EpisodeResult r = in_society(weights);
+      if (r.ticks < 1 || r.ticks > e.z_m.size() ||
+          r.measurement("final_height_m") != e.z_m[r.ticks - 1]) {
+        std::cerr << "clone_society: the society's episode differs from the tool's loop"
+                  << std::endl;
+        return 1;
+      }
+      double largest = 0;
+      for (const auto& w : weights) {
+        for (const double x : w) largest = std::max(largest, std::abs(x));
+      }
+      std::printf("with exact relays (diagnosis): forward %.3f m after %u ticks\n", ideal.base.x_m,
+                  start.ticks);
+      std::printf(
+          "hand-built society (%d goal ticks outside their intervals, largest |w| %.1f): fitness "
+          "%.17g; %s\n",
+          outside_total, largest, r.fitness, describe(r).c_str());
+      if (search_generations > 0) {
+        search.ticks = start.ticks;
+        int found_in = 0;
+        const ihu::EpisodeResult best = search_goals(
+            found_in, search, fits, weights,
+            [&](const std::vector<std::vector<double>>& w) { return in_society(w); },
+            [&](std::size_t i, const GoalFit& g) {
+              const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+              return hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i],
+                                         s.max - s.min, tracker);
+            });
+        in_society(weights);  // the champion below: the search's best
+        std::printf("searched society: fitness %.17g; %s\n", best.fitness, describe(best).c_str());
+        champion.champion.set_fitness(best.fitness);
+        champion.champion.set_generation(found_in);
+      } else {
+        champion.champion.set_fitness(r.fitness);
+      }
+      if (!out_file.empty()) {
+        ihu::write_text_proto(out_file, champion.champion);
+        std::printf("champion: %s\n", out_file.string().c_str());
+      }
+      return 0;
+    }
 
     // the demonstration
     Samples samples;

@@ -39,6 +39,7 @@
 #include "physics_node/robot_model.hpp"
 #include "physics_node/world.hpp"
 #include "society/command_line.hpp"
+#include "society/quantisation.hpp"
 
 namespace {
 
@@ -173,51 +174,67 @@ void hill_climb(const ihu::RobotDescription& robot,
   print(best, best_outcome);
 }
 
-// The crawl with every joint's goal replaced by the first `harmonics` terms of its Fourier
-// series over one full cycle (after the growth from the stand, which scales it as the script
-// does): how smooth a goal may be and still keep the rules, the smoothness a clock of a few
-// hidden units and a tracker can give (docs/walk.md, "Cloning them").
-CrawlOutcome run_harmonic(const ihu::RobotDescription& robot, const std::shared_ptr<const ihu::physics::RobotModel>& model,
-                          const Crawl& c, int harmonics, double seconds, bool trace) {
-  constexpr double kPi = 3.14159265358979323846;
-  const ihu::scripted::CrawlScript script(robot, c, settings.control_period_s);
-  const int cycle = static_cast<int>(std::lround(c.cycle_s / settings.control_period_s));
-  const int grown = static_cast<int>(std::ceil(c.grow_cycles * cycle));
+// How a crawl's goals become commands: as the script does, one step of the servo target toward
+// the goal (the script knows its targets), or, --tracked, as an IHU of the society could: the goal
+// compared with the joint's angle as its sensor IHU says it, quantised and a tick old, plus the
+// step of the IHU's own last command (which it hears in its own slot), stepping beyond a
+// deadband (bench/clone_society.cpp --hand-built builds such trackers). At tick 0, with nothing
+// heard yet, it holds.
+struct Stepping {
+  bool tracked = false;
+  double deadband_rad = 0.025;
+};
+
+// The crawl's goals (or, harmonics > 0, every joint's goal replaced by the first `harmonics`
+// terms of its Fourier series over one full cycle after the growth from the stand, scaled by the
+// growth as the script does: how smooth a goal may be and still keep the rules, the smoothness a
+// clock of a few hidden units gives; docs/walk.md), stepped as `stepping` says.
+CrawlOutcome run_goals(const ihu::RobotDescription& robot,
+                       const std::shared_ptr<const ihu::physics::RobotModel>& model, const Crawl& c,
+                       int harmonics, const Stepping& stepping, double seconds, bool trace) {
+  const ihu::scripted::SmoothedGoals smoothed(robot, c, settings.control_period_s, harmonics);
   const std::size_t n = robot.devices.size();
-  std::vector<double> goal, stand(n, NAN), mean(n, 0.0);
-  std::vector<std::vector<double>> cosine(n, std::vector<double>(static_cast<std::size_t>(harmonics) + 1, 0.0)),
-      sine = cosine;
-  script.goals(0, stand);  // at tick 0 the growth is 0: Sony's stand
-  for (int k = 0; k < cycle; ++k) {
-    script.goals(grown + k, goal);
-    const double phase = 2 * kPi * k / cycle;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (std::isnan(goal[i])) continue;
-      mean[i] += goal[i] / cycle;
-      for (int h = 1; h <= harmonics; ++h) {
-        cosine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::cos(h * phase) / cycle;
-        sine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::sin(h * phase) / cycle;
+  std::vector<double> stand;
+  smoothed.goals(0, stand);        // Sony's stand
+  std::vector<int> sensor(n, -1);  // each actuator's joint-angle sensor
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n && robot.devices[i].kind == ihu::DeviceKind::kActuator; ++j) {
+      if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
+          robot.spec.device(static_cast<int>(j)).joint() ==
+              robot.spec.device(static_cast<int>(i)).joint()) {
+        sensor[i] = static_cast<int>(j);
       }
     }
   }
-  std::vector<double> target(n, 0.0);
+  std::vector<double> target(n, 0.0), previous;
+  std::vector<int> last(n, 0);
   for (std::size_t i = 0; i < n; ++i) target[i] = std::isnan(stand[i]) ? 0.0 : stand[i];
-  const ihu::scripted::Policy smooth = [&](int t, const std::vector<double>&, std::vector<int>& commands) {
-    const double grow = c.grow_cycles > 0 ? std::min(1.0, static_cast<double>(t) / grown) : 1.0;
-    const double phase = 2 * kPi * (t - grown) / cycle;
-    std::vector<double> g(n, NAN);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (std::isnan(stand[i])) continue;
-      double v = mean[i];
-      for (int h = 1; h <= harmonics; ++h) {
-        v += cosine[i][static_cast<std::size_t>(h)] * std::cos(h * phase) + sine[i][static_cast<std::size_t>(h)] * std::sin(h * phase);
-      }
-      g[i] = stand[i] + grow * (v - stand[i]);
+  const ihu::scripted::Policy policy = [&](int t, const std::vector<double>& raw,
+                                           std::vector<int>& commands) {
+    std::vector<double> g;
+    smoothed.goals(t, g);
+    if (!stepping.tracked) {
+      ihu::scripted::crawl_commands(g, target, commands);
+      for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
+      return;
     }
-    ihu::scripted::crawl_commands(g, target, commands);
-    for (std::size_t i = 0; i < commands.size(); ++i) target[i] += 0.05 * commands[i];
+    commands.assign(n, 0);
+    for (std::size_t i = 0; i < n && t > 0; ++i) {
+      if (std::isnan(g[i]) || sensor[i] < 0) continue;
+      const ihu::DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor[i])];
+      const double heard =
+          s.min +
+          (s.max - s.min) * ihu::quantise_sensor(s, previous[static_cast<std::size_t>(sensor[i])]) +
+          robot.devices[i].command_step * last[i];
+      commands[i] = g[i] - heard > stepping.deadband_rad    ? 1
+                    : g[i] - heard < -stepping.deadband_rad ? -1
+                                                            : 0;
+    }
+    previous = raw;
+    last = commands;
   };
-  return ihu::scripted::run_policy(robot, model, smooth, c.paw_debounce_ticks, seconds, settings, trace);
+  return ihu::scripted::run_policy(robot, model, policy, c.paw_debounce_ticks, seconds, settings,
+                                   trace);
 }
 
 bool parse_pair(const std::string& text, double& a, double& b) {
@@ -301,6 +318,13 @@ int main(int argc, char** argv) {
   cli.add_option("--harmonics", harmonics,
                  "the crawl with every joint's goal smoothed to the first N terms of its Fourier series")
       ->check(CLI::Range(1, 25));
+  Stepping stepping;
+  cli.add_flag("--tracked", stepping.tracked,
+               "each goal tracked on the joint's angle as the society hears it (quantised, a tick "
+               "old, plus the IHU's own last command's step), not stepped on the servo target");
+  cli.add_option("--deadband", stepping.deadband_rad,
+                 "--tracked: hold within this of the goal (rad)")
+      ->check(CLI::Range(0.0, 0.5));
   ihu::scripted::Reflex reflex;
   bool use_reflex = false;
   std::string reflex_front = "-0.3,0", reflex_rear = "-0.2,0.03";
@@ -443,9 +467,9 @@ int main(int argc, char** argv) {
         o.broken ? o.broken->reason.c_str() : "every rule kept");
     return 0;
   }
-  if (harmonics > 0 && !scan) {
-    std::printf("%d harmonics: ", harmonics);
-    print(c, run_harmonic(robot, model, c, harmonics, seconds, trace));
+  if ((harmonics > 0 || stepping.tracked) && !scan) {
+    std::printf("%d harmonics%s: ", harmonics, stepping.tracked ? ", tracked" : "");
+    print(c, run_goals(robot, model, c, harmonics, stepping, seconds, trace));
     return 0;
   }
   if (!scan) {
@@ -456,7 +480,9 @@ int main(int argc, char** argv) {
   int kept = 0, tried = 0;
   int gaits = 0;  // kept every rule and lifted every paw at least 5 times
   auto judge = [&](const Crawl& v) {
-    const CrawlOutcome o = harmonics > 0 ? run_harmonic(robot, model, v, harmonics, seconds, false) : run(robot, model, v, seconds);
+    const CrawlOutcome o = harmonics > 0 || stepping.tracked
+                               ? run_goals(robot, model, v, harmonics, stepping, seconds, false)
+                               : run(robot, model, v, seconds);
     if (!o.broken && *std::min_element(o.paw_lifts.begin(), o.paw_lifts.end()) >= 5) ++gaits;
     ++tried;
     print(v, o);

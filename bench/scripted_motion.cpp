@@ -222,6 +222,66 @@ void CrawlScript::goals(int t, std::vector<double>& out) const {
   }
 }
 
+struct SmoothedGoals::Impl {
+  CrawlScript script;
+  int harmonics = 0, cycle = 0, grown = 0;
+  double grow_cycles = 0;
+  std::vector<double> stand, mean;
+  std::vector<std::vector<double>> cosine, sine;
+  Impl(const RobotDescription& robot, const Crawl& c, double period_s, int h)
+      : script(robot, c, period_s), harmonics(h) {}
+};
+
+SmoothedGoals::SmoothedGoals(const RobotDescription& robot, const Crawl& c, double control_period_s,
+                             int harmonics)
+    : impl_(std::make_unique<Impl>(robot, c, control_period_s, harmonics)) {
+  Impl& s = *impl_;
+  const std::size_t n = robot.devices.size();
+  s.cycle = static_cast<int>(std::lround(c.cycle_s / control_period_s));
+  s.grown = static_cast<int>(std::ceil(c.grow_cycles * s.cycle));
+  s.grow_cycles = c.grow_cycles;
+  s.stand.assign(n, NAN);
+  s.mean.assign(n, 0.0);
+  s.cosine.assign(n, std::vector<double>(static_cast<std::size_t>(harmonics) + 1, 0.0));
+  s.sine = s.cosine;
+  s.script.goals(0, s.stand);  // at tick 0 the growth is 0: Sony's stand
+  std::vector<double> goal;
+  for (int k = 0; k < s.cycle && harmonics > 0; ++k) {
+    s.script.goals(s.grown + k, goal);
+    const double phase = 2 * kPi * k / s.cycle;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isnan(goal[i])) continue;
+      s.mean[i] += goal[i] / s.cycle;
+      for (int h = 1; h <= harmonics; ++h) {
+        s.cosine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::cos(h * phase) / s.cycle;
+        s.sine[i][static_cast<std::size_t>(h)] += 2 * goal[i] * std::sin(h * phase) / s.cycle;
+      }
+    }
+  }
+}
+
+SmoothedGoals::~SmoothedGoals() = default;
+
+void SmoothedGoals::goals(int t, std::vector<double>& out) const {
+  const Impl& s = *impl_;
+  if (s.harmonics == 0) {
+    s.script.goals(t, out);
+    return;
+  }
+  out.assign(s.stand.size(), NAN);
+  const double grow = s.grow_cycles > 0 ? std::min(1.0, static_cast<double>(t) / s.grown) : 1.0;
+  const double phase = 2 * kPi * (t - s.grown) / s.cycle;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (std::isnan(s.stand[i])) continue;
+    double v = s.mean[i];
+    for (int h = 1; h <= s.harmonics; ++h) {
+      v += s.cosine[i][static_cast<std::size_t>(h)] * std::cos(h * phase) +
+           s.sine[i][static_cast<std::size_t>(h)] * std::sin(h * phase);
+    }
+    out[i] = s.stand[i] + grow * (v - s.stand[i]);
+  }
+}
+
 Crawl raw_switch_crawl() {
   Crawl c;
   c.cycle_s = 3.2;

@@ -146,6 +146,23 @@ class CrawlScript {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+// A crawl's goals with every joint's replaced by the first `harmonics` terms of its Fourier
+// series over one full cycle after the growth from the stand, scaled by the growth as the script
+// does (harmonics 0: the script's own goals): how smooth a goal may be and still keep the rules,
+// the smoothness a clock of a few hidden units gives (docs/walk.md).
+class SmoothedGoals {
+ public:
+  SmoothedGoals(const RobotDescription& robot, const Crawl& c, double control_period_s,
+                int harmonics);
+  ~SmoothedGoals();
+  // every actuator's goal angle (rad) at tick t; NaN for the devices the crawl leaves alone
+  void goals(int t, std::vector<double>& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // The two rule-keeping crawls of docs/walk.md on the compliant paws: the one that keeps every
 // rule on raw paw switches (12.5 mm/s), and the fastest on switches debounced over 2 ticks
 // (26.8 mm/s; paw_debounce_ticks 2).

@@ -317,7 +317,7 @@ EvolutionSummary evolve(const schema::Experiment& experiment, const RobotDescrip
   using Clock = std::chrono::steady_clock;
   const NetworkShape shape = network_shape(experiment, robot);
   std::vector<EpisodeStart> starts = generation_starts(experiment, robot, 0);
-  const std::unique_ptr<optimizer::Optimizer> search = make_optimizer(experiment, shape);
+  const std::unique_ptr<optimizer::Optimizer> search = make_optimizer(experiment, shape, &robot);
   optimizer::Optimizer& opt = *search;
 
   EvolutionSummary summary;

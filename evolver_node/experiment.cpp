@@ -1,15 +1,15 @@
 #include "evolver_node/experiment.hpp"
 
-#include "society/engine.hpp"
-
 #include <cmath>
 #include <sstream>
 
+#include "evolver_node/champion.hpp"
 #include "evolver_node/esp/rng.hpp"
 #include "evolver_node/optimizer/cmaes.hpp"
 #include "evolver_node/optimizer/cmaes_per_network.hpp"
 #include "evolver_node/optimizer/cosyne.hpp"
 #include "evolver_node/optimizer/esp_optimizer.hpp"
+#include "society/engine.hpp"
 #include "society/input_error.hpp"
 #include "society/text_proto.hpp"
 #include "tasks/task.hpp"
@@ -41,6 +41,43 @@ void require_pose(const std::string& file, const std::string& field, const Robot
 }
 
 }  // namespace
+
+std::vector<double> initial_champion_weights(const schema::Experiment& e,
+                                             const RobotDescription& robot,
+                                             const std::string& file) {
+  const std::string field = "optimizer.cmaes.initial_champion";
+  const std::string& name = e.optimizer().cmaes().initial_champion();
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
+    throw InputError(file, field, "a file name in robots/" + robot.name + "/champions/", name);
+  }
+  const std::filesystem::path path = robot.directory / "champions" / name;
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(file, field, "no such champion: " + path.string(), name);
+  }
+  const LoadedChampion c = load_champion(path, robot.directory.parent_path());
+  const NetworkShape shape = network_shape(e, robot);
+  if (c.robot.name != robot.name || c.shape.kind != shape.kind || c.shape.inputs != shape.inputs ||
+      c.shape.hidden != shape.hidden) {
+    throw InputError(
+        file, field,
+        "the champion's networks (" + c.robot.name + ", " + std::to_string(c.shape.inputs) +
+            " inputs, " + std::to_string(c.shape.hidden) +
+            " hidden) are not the experiment's shape (" + robot.name + ", " +
+            std::to_string(shape.inputs) + " inputs, " + std::to_string(shape.hidden) + " hidden)",
+        name);
+  }
+  std::vector<double> weights;
+  for (const auto& net : c.champion.network()) {
+    if (net.has_hidden() && net.hidden() != shape.hidden) {
+      throw InputError(file, field,
+                       "network " + net.device() + " has " + std::to_string(net.hidden()) +
+                           " hidden units, the experiment " + std::to_string(shape.hidden),
+                       name);
+    }
+    weights.insert(weights.end(), net.weight().begin(), net.weight().end());
+  }
+  return weights;
+}
 
 void validate_experiment(const schema::Experiment& e, const RobotDescription& robot,
                          const std::string& file) {
@@ -109,6 +146,7 @@ void validate_experiment(const schema::Experiment& e, const RobotDescription& ro
                        "true");
     }
     NetworkShape s = network_shape(e, robot);
+    if (c.has_initial_champion()) initial_champion_weights(e, robot, file);
     const long long n = static_cast<long long>(c.per_network() ? 1 : s.inputs) * s.weight_count();
     if (c.covariance() == schema::CmaesConfig::FULL &&
         n > optimizer::CmaesParams::kFullCovarianceMax) {
@@ -383,7 +421,8 @@ int hidden_units(const schema::Experiment& e) {
 }
 
 std::unique_ptr<optimizer::Optimizer> make_optimizer(const schema::Experiment& e,
-                                                     const NetworkShape& shape) {
+                                                     const NetworkShape& shape,
+                                                     const RobotDescription* robot) {
   // the head: every input, then the bias; only the inputs are connections
   const esp::NeuronLayout layout{shape.inputs + 1, shape.kind == NetworkKind::kRecurrent, 1,
                                  shape.inputs};
@@ -413,6 +452,12 @@ std::unique_ptr<optimizer::Optimizer> make_optimizer(const schema::Experiment& e
     p.population = c.has_population() ? c.population() : 0;
     p.initial_sigma = c.initial_sigma();
     p.init_mean_range = c.init_mean_range();
+    if (c.has_initial_champion()) {
+      if (robot == nullptr)
+        throw std::invalid_argument(
+            "a warm start (optimizer.cmaes.initial_champion) needs the robot");
+      p.initial_mean = initial_champion_weights(e, *robot, "experiment");
+    }
     p.restarts = c.restarts();
     p.population_growth = c.population_growth();
     p.max_restarts = c.max_restarts();

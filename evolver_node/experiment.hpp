@@ -37,10 +37,18 @@ esp::EspParams esp_params(const schema::Experiment& e);
 // Hidden units per network at the start, from the optimiser's block.
 int hidden_units(const schema::Experiment& e);
 NetworkShape network_shape(const schema::Experiment& e, const RobotDescription& robot);
+// optimizer.cmaes.initial_champion's weights, every network's in device order (the flat
+// genome's order); InputError naming `file` and the field unless it is a champion of the
+// experiment's robot and network shape in that robot's champions/ directory.
+std::vector<double> initial_champion_weights(const schema::Experiment& e,
+                                             const RobotDescription& robot,
+                                             const std::string& file);
 // The optimiser of a validated experiment over `shape.inputs` networks of `shape`'s kind
-// (seeded with the experiment's seed).
+// (seeded with the experiment's seed); `robot` (the experiment's) is needed by a warm start,
+// whose champion lives in its directory.
 std::unique_ptr<optimizer::Optimizer> make_optimizer(const schema::Experiment& e,
-                                                     const NetworkShape& shape);
+                                                     const NetworkShape& shape,
+                                                     const RobotDescription* robot = nullptr);
 uint32_t episode_ticks(const schema::Experiment& e);
 // The experiment's physics block (its defaults where unset), as every episode carries it.
 PhysicsSettings physics_settings(const schema::Experiment& e);

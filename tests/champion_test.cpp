@@ -4,9 +4,12 @@
 // handful of movements, four paws down, every joint still at Sony's stand angles); the Aibo
 // walk one keeps every gait rule for its 20 s.
 
+#include "evolver_node/champion.hpp"
+
 #include <gtest/gtest.h>
 
-#include "evolver_node/champion.hpp"
+#include <algorithm>
+
 #include "evolver_node/composer.hpp"
 #include "evolver_node/experiment.hpp"
 #include "society/input_error.hpp"
@@ -142,6 +145,33 @@ TEST(ChampionTest, AiboWalkChampionsReproduceTheirFitnessKeepingEveryRule) {
     EXPECT_GT(r.fitness, 0.0);
     EXPECT_EQ(r.ticks, 625u);
     EXPECT_EQ(r.measurement("broken_rule", -1), 0.0);
+  }
+}
+
+// The walk's bar (issue 16): every rule kept for the 20 s on the paw switches debounced over 2
+// ticks, every paw stepping at least 5 times and at least 15 mm/s (0.3 m). Each shipped seed was
+// found by CMA-ES over the goals of a hand-built society (clone_society --hand-built --search,
+// docs/walk.md "A hand-built society, then a search") and replays bit for bit.
+TEST(ChampionTest, AiboWalksSearchedFromAHandBuiltSocietyMeetTheBar) {
+  for (const char* file :
+       {"robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed3.pbtxt"}) {
+    SCOPED_TRACE(file);
+    const LoadedChampion c =
+        load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
+    ASSERT_EQ(c.champion.rules(), 15u);
+    ASSERT_EQ(c.champion.experiment().task().contact_debounce_ticks(), 2);
+    auto starts = generation_starts(c.champion.experiment(), c.robot,
+                                    std::max(0, c.champion.generation() - 1));
+    ASSERT_EQ(starts.size(), 1u);
+    starts.front().rules = c.champion.rules();
+    const EpisodeResult r = run_inprocess(c, starts).front();
+    EXPECT_EQ(r.fitness, c.champion.fitness());
+    EXPECT_EQ(r.ticks, 625u);
+    EXPECT_EQ(r.measurement("broken_rule", -1), 0.0);
+    EXPECT_GE(r.measurement("forward_m"), 0.3);
+    for (const char* paw : {"steps_lf_paw", "steps_rf_paw", "steps_lh_paw", "steps_rh_paw"}) {
+      EXPECT_GE(r.measurement(paw, 0), 5.0) << paw;
+    }
   }
 }
 

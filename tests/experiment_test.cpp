@@ -9,8 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include "evolver_node/champion.hpp"
 #include "evolver_node/checkpoint.hpp"
 #include "society/input_error.hpp"
+#include "society/text_proto.hpp"
 #include "test_support.hpp"
 
 namespace ihu::evolver {
@@ -788,6 +790,67 @@ TEST(ExperimentTest, TheOptimizerBlockChoosesCosyneOrCmaesAndIsValidated) {
   EXPECT_NE(refusal(e, l.robot).find("optimizer.esp.subpopulation_size: must be even"),
             std::string::npos)
       << refusal(e, l.robot);
+}
+
+// optimizer.cmaes.initial_champion: CMA-ES starts from a champion's weights (every instance
+// from its network's with per_network); a name outside the robot's champions/, a missing file
+// and a champion of another shape are refused, naming the field
+TEST(ExperimentTest, AWarmStartBeginsAtItsChampionAndAMismatchedOneIsRefused) {
+  namespace fs = std::filesystem;
+  testing::ScratchDir dir("ihu_warm_start");
+  fs::create_directories(dir / "robots");
+  fs::copy(testing::source_dir() / "robots/two_wheeled", dir / "robots/two_wheeled",
+           fs::copy_options::recursive);
+  const RobotDescription robot = load_robot(dir / "robots", "two_wheeled");
+  schema::Experiment e = load_experiment(
+      testing::source_dir() / "experiments/two_wheeled_avoid.pbtxt", dir / "robots");
+  e.clear_esp();
+  e.mutable_optimizer()->mutable_cmaes()->set_hidden_units(2);
+  const NetworkShape shape = network_shape(e, robot);
+  std::vector<std::vector<double>> weights(static_cast<std::size_t>(shape.inputs));
+  for (std::size_t n = 0; n < weights.size(); ++n) {
+    for (int k = 0; k < shape.weight_count(); ++k)
+      weights[n].push_back(0.5 * static_cast<double>(n) - 0.01 * k);
+  }
+  fs::create_directories(dir / "robots/two_wheeled/champions");
+  const std::vector<int> hidden(weights.size(), shape.hidden);
+  write_text_proto(dir / "robots/two_wheeled/champions/start.pbtxt",
+                   make_champion(e, robot, shape, weights, hidden, 0.5, 3));
+  e.mutable_optimizer()->mutable_cmaes()->set_initial_champion("start.pbtxt");
+  e.mutable_optimizer()->mutable_cmaes()->set_initial_sigma(1e-9);
+  for (const bool per_network : {false, true}) {
+    e.mutable_optimizer()->mutable_cmaes()->set_per_network(per_network);
+    ASSERT_EQ(refusal(e, robot), "");
+    const auto cmaes = make_optimizer(e, shape, &robot);
+    EXPECT_NE(cmaes->describe().find("mean0 given"), std::string::npos) << cmaes->describe();
+    for (int t = 0; t < cmaes->trial_count(); ++t) {
+      for (int n = 0; n < shape.inputs; ++n) {
+        const std::vector<double> w = cmaes->trial_weights(t, n);
+        ASSERT_EQ(w.size(), weights[static_cast<std::size_t>(n)].size());
+        for (std::size_t k = 0; k < w.size(); ++k)
+          EXPECT_NEAR(w[k], weights[static_cast<std::size_t>(n)][k], 1e-7);
+      }
+    }
+    EXPECT_THROW(make_optimizer(e, shape), std::invalid_argument);  // without the robot
+  }
+  const auto refused = [&](const std::string& name) {
+    schema::Experiment k = e;
+    k.mutable_optimizer()->mutable_cmaes()->set_initial_champion(name);
+    return refusal(k, robot);
+  };
+  EXPECT_NE(refused("../start.pbtxt")
+                .find("x.pbtxt: optimizer.cmaes.initial_champion: a file name in "
+                      "robots/two_wheeled/champions/"),
+            std::string::npos)
+      << refused("../start.pbtxt");
+  EXPECT_NE(refused("none.pbtxt").find("no such champion"), std::string::npos)
+      << refused("none.pbtxt");
+  schema::Experiment three = e;
+  three.mutable_optimizer()->mutable_cmaes()->set_hidden_units(3);
+  EXPECT_NE(refusal(three, robot)
+                .find("are not the experiment's shape (two_wheeled, 4 inputs, 3 hidden)"),
+            std::string::npos)
+      << refusal(three, robot);
 }
 
 TEST(ExperimentTest, CheckpointsHoldEachOptimizersWholeStateAndOnlyItsOwn) {

@@ -259,7 +259,11 @@ std::string Cmaes::describe() const {
   std::ostringstream d;
   d << (strategy_.separable ? "sep-CMA-ES" : "CMA-ES") << ", n " << n_ << ", lambda " << strategy_.lambda
     << ", mu " << strategy_.mu << ", sigma0 " << params_.initial_sigma;
-  if (params_.init_mean_range > 0) d << ", mean0 uniform +-" << params_.init_mean_range;
+  if (!params_.initial_mean.empty()) {
+    d << ", mean0 given";
+  } else if (params_.init_mean_range > 0) {
+    d << ", mean0 uniform +-" << params_.init_mean_range;
+  }
   if (params_.restarts) {
     d << ", IPOP restarts x" << params_.population_growth << " after "
       << (params_.stagnation == 0 ? window() : params_.stagnation) << " generations without gain";

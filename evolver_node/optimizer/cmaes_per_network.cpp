@@ -20,7 +20,13 @@ CmaesPerNetwork::CmaesPerNetwork(const CmaesParams& params, const Genome& genome
     uint64_t z = s;
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    parts_.push_back(std::make_unique<Cmaes>(params, one, z ^ (z >> 31)));
+    CmaesParams own = params;
+    if (params.initial_mean.size() == static_cast<std::size_t>(genome.size())) {
+      // a warm start over the whole society: each instance starts from its network's part
+      const auto first = params.initial_mean.begin() + static_cast<std::ptrdiff_t>(n) * one.size();
+      own.initial_mean.assign(first, first + one.size());
+    }
+    parts_.push_back(std::make_unique<Cmaes>(own, one, z ^ (z >> 31)));
   }
   best_hidden_.assign(parts_.size(), hidden_);
 }
