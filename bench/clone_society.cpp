@@ -6,7 +6,15 @@
 // failure is the search's.
 //   clone_society [--experiment experiments/aibo_stand_up.pbtxt] [--out FILE.pbtxt]
 //                 [--dagger 10] [--epochs 3000] [--seed 1] [--reflex | --clock] [--balance]
-//                 [--heard-relays]
+//                 [--heard-relays] [--crawl C] [--harmonics N]
+//   clone_society --experiment WALK --hand-built [--crawl C] [--harmonics N] [--epochs E]
+//                 [--seed S] [--deadband 0.025] [--margin 0.003] [--no-own-command]
+//                 [--search G [--search-sigma 0.003] [--search-population 20] [--search-csv F]]
+//                 [--out FILE.pbtxt]
+// --hand-built builds the walk's society instead of fitting it to commands (see GoalFit below:
+// a clock, phase features and a tracker of the crawl's goal in every actuator IHU, a relay in
+// every sensor IHU), and --search then runs CMA-ES over the built goals alone (search_goals);
+// docs/walk.md "A hand-built society, then a search".
 // The demonstration, by the experiment's task: for the stand-up, every servo stepping straight
 // toward Sony's stand angles from the experiment's start (the scripted stand-up of
 // tests/aibo_model_test.cpp, one command step per tick); for the walk, the rule-keeping crawl of
@@ -694,7 +702,8 @@ Relay relay_sensor(const ihu::NetworkShape& shape, const DeviceInfo& d, int self
 // built, so that no trial detunes a clock or a relay. Each trial is one episode of the
 // in-process society; its score, to maximise, asks for the bar in order: the share of
 // the 20 s every rule was kept, then (all kept) the least-stepping paw's steps up to 5 (on the
-// rules' debounced switches), then the distance forward over 0.3 m (15 mm/s).
+// rules' debounced switches) plus the distance forward over 0.3 m (15 mm/s), counted beyond
+// 0.3 m only once every paw steps 5 times.
 struct GoalSearch {
   int generations = 0, population = 20;
   double sigma = 0.003;
@@ -711,7 +720,9 @@ double search_score(const ihu::EpisodeResult& r, uint32_t ticks) {
   for (const char* paw : {"steps_lf_paw", "steps_rf_paw", "steps_lh_paw", "steps_rh_paw"}) {
     least = std::min(least, r.measurement(paw, 0));
   }
-  return score + std::min(least, 5.0) / 5.0 + std::max(0.0, r.measurement("forward_m")) / 0.3;
+  // the distance counts beyond the bar only once every paw steps 5 times
+  const double forward = std::max(0.0, r.measurement("forward_m"));
+  return score + std::min(least, 5.0) / 5.0 + (least >= 5 ? forward : std::min(forward, 0.3)) / 0.3;
 }
 
 std::array<double*, 20> goal_parameters(GoalFit& g) {
