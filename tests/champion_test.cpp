@@ -154,7 +154,9 @@ TEST(ChampionTest, AiboWalkChampionsReproduceTheirFitnessKeepingEveryRule) {
 // docs/walk.md "A hand-built society, then a search") and replays bit for bit.
 TEST(ChampionTest, AiboWalksSearchedFromAHandBuiltSocietyMeetTheBar) {
   for (const char* file :
-       {"robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed3.pbtxt"}) {
+       {"robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed1.pbtxt",
+        "robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed2.pbtxt",
+        "robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed3.pbtxt"}) {
     SCOPED_TRACE(file);
     const LoadedChampion c =
         load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
