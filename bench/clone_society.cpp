@@ -872,6 +872,195 @@ Episode closed_loop(const ihu::RobotDescription& robot,
 
 }  // namespace
 
+// What --hand-built needs of main's set-up.
+struct HandBuiltRun {
+  const ihu::schema::Experiment& experiment;
+  const ihu::RobotDescription& robot;
+  const ihu::NetworkShape& shape;
+  const std::shared_ptr<const ihu::physics::RobotModel>& model;
+  const ihu::physics::Placement& placement;
+  const ihu::physics::WorldSettings& settings;
+  const ihu::EpisodeStart& start;
+  const Expert& expert;
+  const Clock& clock;
+  const std::vector<std::array<double, 3>>& clock_states;
+  double period_ticks;
+  // the society's verdict on a set of networks (it leaves them in `champion`), and its words
+  std::function<ihu::EpisodeResult(const std::vector<std::vector<double>>&)> in_society;
+  std::function<std::string(const ihu::EpisodeResult&)> describe;
+  ihu::evolver::LoadedChampion& champion;
+  const std::filesystem::path& out_file;
+  Tracker tracker;
+  double margin_rad;
+  int epochs;
+  uint64_t seed;
+  GoalSearch search;
+};
+
+// --hand-built: builds the society (relays, the tracked demonstration, each actuator's goal
+// fitted to its intervals), runs it, then --search's CMA-ES over its goals; writes the champion.
+int run_hand_built(const HandBuiltRun& run) {
+  const auto& [experiment, robot, shape, model, placement, settings, start, expert, clock, clock_states,
+               period_ticks, in_society, describe, champion, out_file, tracker, margin_rad, epochs, seed,
+               search] = run;
+  const std::size_t n = robot.devices.size();
+  const int ticks = static_cast<int>(start.ticks);
+  ihu::esp::Rng rng(seed);
+  std::vector<std::vector<double>> weights(n);
+  std::vector<int> sensor_of(n, -1);  // each actuator's joint-angle sensor IHU
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n && robot.devices[i].kind == DeviceKind::kActuator; ++j) {
+      if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
+          robot.spec.device(static_cast<int>(j)).joint() ==
+              robot.spec.device(static_cast<int>(i)).joint()) {
+        sensor_of[i] = static_cast<int>(j);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const DeviceInfo& d = robot.devices[i];
+    if (d.kind != DeviceKind::kSensor) continue;
+    const Relay r = relay_sensor(shape, d, static_cast<int>(i));
+    weights[i] = r.weights;
+    const double unit = (d.max - d.min) / ihu::sensor_steps(d);
+    std::printf(
+        "relay %-14s %d of %d levels exact, all from %.3f to %.3f; worst %d level(s) off\n",
+        d.name.c_str(), r.exact, r.levels, d.min + unit * r.run_from, d.min + unit * r.run_to,
+        r.worst);
+  }
+  // the demonstration: the crawl's goals tracked as the society's IHUs would track them, on
+  // what they hear: at tick t the angle its sensor IHU said at t-1 (relaying its reading of
+  // t-1) and its own command of t-1 (at tick 0 both are 0: the angle at its range's bottom,
+  // the command a step down; it holds)
+  std::vector<std::vector<double>> heard(static_cast<std::size_t>(ticks),
+                                         std::vector<double>(n, NAN));
+  std::vector<std::vector<int>> said(static_cast<std::size_t>(ticks), std::vector<int>(n, 0));
+  std::vector<double> previous;
+  std::vector<int> last(n, -1);
+  const ihu::scripted::Policy demonstration = [&](int t, const std::vector<double>& raw,
+                                                  std::vector<int>& c) {
+    std::vector<double> goal;
+    expert.goals(t, goal);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (sensor_of[i] < 0 || std::isnan(goal[i])) continue;
+      const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+      const double level =
+          t == 0 ? 0.0
+                 : ihu::quantise_sensor(s, previous[static_cast<std::size_t>(sensor_of[i])]);
+      const double h = s.min + (s.max - s.min) * level +
+                       (tracker.own_command ? tracker.step_rad * last[i] : 0.0);
+      // at tick 0, with nothing heard yet, it holds (the goal's "on" unit makes it so)
+      c[i] = t == 0                                ? 0
+             : goal[i] - h > tracker.deadband_rad  ? 1
+             : goal[i] - h < -tracker.deadband_rad ? -1
+                                                   : 0;
+      if (t < ticks) {
+        heard[static_cast<std::size_t>(t)][i] = h;
+        said[static_cast<std::size_t>(t)][i] = c[i];
+      }
+    }
+    previous = raw;
+    last = c;
+  };
+  const auto demo = ihu::scripted::run_policy(robot, model, demonstration,
+                                              experiment.task().contact_debounce_ticks(),
+                                              ticks * experiment.control_period_s(), settings);
+  std::printf(
+      "the demonstration (%s, its goals tracked on what the IHUs hear): %.3f m in %.2f s, "
+      "lifts lf %zu "
+      "rf %zu lh %zu rh %zu, %s\n",
+      expert.what().c_str(), demo.forward_m, demo.seconds, demo.paw_lifts[0], demo.paw_lifts[1],
+      demo.paw_lifts[2], demo.paw_lifts[3],
+      demo.broken ? demo.broken->reason.c_str() : "every rule kept");
+  const int shown = static_cast<int>(std::lround(demo.seconds / experiment.control_period_s()));
+  // each actuator's goal, fitted to the intervals that give the demonstration's commands on
+  // what it heard: above h + deadband for a step up, below h - deadband for a step down,
+  // within the deadband of h for a hold
+  int outside_total = 0;
+  std::vector<std::optional<GoalFit>> fits(n);  // each tracking actuator's goal
+  for (std::size_t i = 0; i < n; ++i) {
+    const DeviceInfo& d = robot.devices[i];
+    if (d.kind != DeviceKind::kActuator) continue;
+    if (sensor_of[i] < 0 || std::isnan(heard[0][i])) {
+      weights[i].assign(static_cast<std::size_t>(shape.weight_count()), 0.0);  // holds
+      continue;
+    }
+    const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+    const double range = s.max - s.min, band = tracker.deadband_rad;
+    std::vector<double> lo(static_cast<std::size_t>(shown)),
+        hi(static_cast<std::size_t>(shown));
+    for (int t = 0; t < shown; ++t) {
+      const double h = heard[static_cast<std::size_t>(t)][i];
+      const int c = said[static_cast<std::size_t>(t)][i];
+      lo[static_cast<std::size_t>(t)] =
+          c < 0 ? -INFINITY : ((c > 0 ? h + band : h - band) - s.min) / range;
+      hi[static_cast<std::size_t>(t)] =
+          c > 0 ? INFINITY : ((c < 0 ? h - band : h + band) - s.min) / range;
+    }
+    int outside = 0;
+    const GoalFit g =
+        fit_goal(clock_states, lo, hi, margin_rad / range, rng, epochs, 8, outside);
+    outside_total += outside;
+    int early = 0;  // of them, in the crawl's growth from the stand
+    const int growth = static_cast<int>(std::ceil(expert.grow_cycles() * period_ticks));
+    for (int t = 0; t < std::min(growth, shown); ++t) {
+      const double y = fitted_goal(g, clock_states, t);
+      early +=
+          y < lo[static_cast<std::size_t>(t)] || y > hi[static_cast<std::size_t>(t)] ? 1 : 0;
+    }
+    std::printf("goal  %-14s %d of %d ticks outside their interval (%d in the first %d)\n",
+                d.name.c_str(), outside, shown, early, growth);
+    weights[i] =
+        hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i], range, tracker);
+    fits[i] = g;
+  }
+  std::vector<ihu::Network> networks;
+  for (std::size_t i = 0; i < n; ++i) networks.emplace_back(shape, weights[i]);
+  const Episode e =
+      closed_loop(robot, model, placement, settings, start.ticks, networks, expert);
+  const Episode ideal =
+      closed_loop(robot, model, placement, settings, start.ticks, networks, expert, true);
+  const ihu::EpisodeResult r = in_society(weights);
+  if (r.ticks < 1 || r.ticks > e.z_m.size() ||
+      r.measurement("final_height_m") != e.z_m[r.ticks - 1]) {
+    std::cerr << "clone_society: the society's episode differs from the tool's loop"
+              << std::endl;
+    return 1;
+  }
+  double largest = 0;
+  for (const auto& w : weights) {
+    for (const double x : w) largest = std::max(largest, std::abs(x));
+  }
+  std::printf("with exact relays (diagnosis): forward %.3f m after %u ticks\n", ideal.base.x_m,
+              start.ticks);
+  std::printf(
+      "hand-built society (%d goal ticks outside their intervals, largest |w| %.1f): fitness "
+      "%.17g; %s\n",
+      outside_total, largest, r.fitness, describe(r).c_str());
+  if (search.generations > 0) {
+    int found_in = 0;
+    const ihu::EpisodeResult best = search_goals(
+        found_in, search, fits, weights,
+        [&](const std::vector<std::vector<double>>& w) { return in_society(w); },
+        [&](std::size_t i, const GoalFit& g) {
+          const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
+          return hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i],
+                                     s.max - s.min, tracker);
+        });
+    in_society(weights);  // the champion below: the search's best
+    std::printf("searched society: fitness %.17g; %s\n", best.fitness, describe(best).c_str());
+    champion.champion.set_fitness(best.fitness);
+    champion.champion.set_generation(found_in);
+  } else {
+    champion.champion.set_fitness(r.fitness);
+  }
+  if (!out_file.empty()) {
+    ihu::write_text_proto(out_file, champion.champion);
+    std::printf("champion: %s\n", out_file.string().c_str());
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App cli{"Behaviour cloning of the IHU society to the scripted stand-up (docs/stand_up.md)"};
   ihu::add_version_flag(cli);
@@ -905,7 +1094,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.05));
   std::string crawl_text;
   GoalSearch search;
-  int& search_generations = search.generations;
   cli.add_option("--search", search.generations,
                  "--hand-built: then this many generations of CMA-ES over the goals' parameters")
       ->check(CLI::Range(0, 100000));
@@ -1044,162 +1232,11 @@ int main(int argc, char** argv) {
     };
 
     if (hand_built) {
-      const int ticks = static_cast<int>(start.ticks);
-      ihu::esp::Rng rng(seed);
-      std::vector<std::vector<double>> weights(n);
-      std::vector<int> sensor_of(n, -1);  // each actuator's joint-angle sensor IHU
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = 0; j < n && robot.devices[i].kind == DeviceKind::kActuator; ++j) {
-          if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
-              robot.spec.device(static_cast<int>(j)).joint() ==
-                  robot.spec.device(static_cast<int>(i)).joint()) {
-            sensor_of[i] = static_cast<int>(j);
-          }
-        }
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        const DeviceInfo& d = robot.devices[i];
-        if (d.kind != DeviceKind::kSensor) continue;
-        const Relay r = relay_sensor(shape, d, static_cast<int>(i));
-        weights[i] = r.weights;
-        const double unit = (d.max - d.min) / ihu::sensor_steps(d);
-        std::printf(
-            "relay %-14s %d of %d levels exact, all from %.3f to %.3f; worst %d level(s) off\n",
-            d.name.c_str(), r.exact, r.levels, d.min + unit * r.run_from, d.min + unit * r.run_to,
-            r.worst);
-      }
-      // the demonstration: the crawl's goals tracked as the society's IHUs would track them, on
-      // what they hear: at tick t the angle its sensor IHU said at t-1 (relaying its reading of
-      // t-1) and its own command of t-1 (at tick 0 both are 0: the angle at its range's bottom,
-      // the command a step down; it holds)
-      std::vector<std::vector<double>> heard(static_cast<std::size_t>(ticks),
-                                             std::vector<double>(n, NAN));
-      std::vector<std::vector<int>> said(static_cast<std::size_t>(ticks), std::vector<int>(n, 0));
-      std::vector<double> previous;
-      std::vector<int> last(n, -1);
-      const ihu::scripted::Policy demonstration = [&](int t, const std::vector<double>& raw,
-                                                      std::vector<int>& c) {
-        std::vector<double> goal;
-        expert.goals(t, goal);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (sensor_of[i] < 0 || std::isnan(goal[i])) continue;
-          const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
-          const double level =
-              t == 0 ? 0.0
-                     : ihu::quantise_sensor(s, previous[static_cast<std::size_t>(sensor_of[i])]);
-          const double h = s.min + (s.max - s.min) * level +
-                           (tracker.own_command ? tracker.step_rad * last[i] : 0.0);
-          // at tick 0, with nothing heard yet, it holds (the goal's "on" unit makes it so)
-          c[i] = t == 0                                ? 0
-                 : goal[i] - h > tracker.deadband_rad  ? 1
-                 : goal[i] - h < -tracker.deadband_rad ? -1
-                                                       : 0;
-          if (t < ticks) {
-            heard[static_cast<std::size_t>(t)][i] = h;
-            said[static_cast<std::size_t>(t)][i] = c[i];
-          }
-        }
-        previous = raw;
-        last = c;
-      };
-      const auto demo = ihu::scripted::run_policy(robot, model, demonstration,
-                                                  experiment.task().contact_debounce_ticks(),
-                                                  ticks * experiment.control_period_s(), settings);
-      std::printf(
-          "the demonstration (%s, its goals tracked on what the IHUs hear): %.3f m in %.2f s, "
-          "lifts lf %zu "
-          "rf %zu lh %zu rh %zu, %s\n",
-          expert.what().c_str(), demo.forward_m, demo.seconds, demo.paw_lifts[0], demo.paw_lifts[1],
-          demo.paw_lifts[2], demo.paw_lifts[3],
-          demo.broken ? demo.broken->reason.c_str() : "every rule kept");
-      const int shown = static_cast<int>(std::lround(demo.seconds / experiment.control_period_s()));
-      // each actuator's goal, fitted to the intervals that give the demonstration's commands on
-      // what it heard: above h + deadband for a step up, below h - deadband for a step down,
-      // within the deadband of h for a hold
-      int outside_total = 0;
-      std::vector<std::optional<GoalFit>> fits(n);  // each tracking actuator's goal
-      for (std::size_t i = 0; i < n; ++i) {
-        const DeviceInfo& d = robot.devices[i];
-        if (d.kind != DeviceKind::kActuator) continue;
-        if (sensor_of[i] < 0 || std::isnan(heard[0][i])) {
-          weights[i].assign(static_cast<std::size_t>(shape.weight_count()), 0.0);  // holds
-          continue;
-        }
-        const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
-        const double range = s.max - s.min, band = tracker.deadband_rad;
-        std::vector<double> lo(static_cast<std::size_t>(shown)),
-            hi(static_cast<std::size_t>(shown));
-        for (int t = 0; t < shown; ++t) {
-          const double h = heard[static_cast<std::size_t>(t)][i];
-          const int c = said[static_cast<std::size_t>(t)][i];
-          lo[static_cast<std::size_t>(t)] =
-              c < 0 ? -INFINITY : ((c > 0 ? h + band : h - band) - s.min) / range;
-          hi[static_cast<std::size_t>(t)] =
-              c > 0 ? INFINITY : ((c < 0 ? h - band : h + band) - s.min) / range;
-        }
-        int outside = 0;
-        const GoalFit g =
-            fit_goal(clock_states, lo, hi, margin_rad / range, rng, epochs, 8, outside);
-        outside_total += outside;
-        int early = 0;  // of them, in the crawl's growth from the stand
-        const int growth = static_cast<int>(std::ceil(expert.grow_cycles() * period_ticks));
-        for (int t = 0; t < std::min(growth, shown); ++t) {
-          const double y = fitted_goal(g, clock_states, t);
-          early +=
-              y < lo[static_cast<std::size_t>(t)] || y > hi[static_cast<std::size_t>(t)] ? 1 : 0;
-        }
-        std::printf("goal  %-14s %d of %d ticks outside their interval (%d in the first %d)\n",
-                    d.name.c_str(), outside, shown, early, growth);
-        weights[i] =
-            hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i], range, tracker);
-        fits[i] = g;
-      }
-      std::vector<ihu::Network> networks;
-      for (std::size_t i = 0; i < n; ++i) networks.emplace_back(shape, weights[i]);
-      const Episode e =
-          closed_loop(robot, model, placement, settings, start.ticks, networks, expert);
-      const Episode ideal =
-          closed_loop(robot, model, placement, settings, start.ticks, networks, expert, true);
-      const ihu::EpisodeResult r = in_society(weights);
-      if (r.ticks < 1 || r.ticks > e.z_m.size() ||
-          r.measurement("final_height_m") != e.z_m[r.ticks - 1]) {
-        std::cerr << "clone_society: the society's episode differs from the tool's loop"
-                  << std::endl;
-        return 1;
-      }
-      double largest = 0;
-      for (const auto& w : weights) {
-        for (const double x : w) largest = std::max(largest, std::abs(x));
-      }
-      std::printf("with exact relays (diagnosis): forward %.3f m after %u ticks\n", ideal.base.x_m,
-                  start.ticks);
-      std::printf(
-          "hand-built society (%d goal ticks outside their intervals, largest |w| %.1f): fitness "
-          "%.17g; %s\n",
-          outside_total, largest, r.fitness, describe(r).c_str());
-      if (search_generations > 0) {
-        search.ticks = start.ticks;
-        int found_in = 0;
-        const ihu::EpisodeResult best = search_goals(
-            found_in, search, fits, weights,
-            [&](const std::vector<std::vector<double>>& w) { return in_society(w); },
-            [&](std::size_t i, const GoalFit& g) {
-              const DeviceInfo& s = robot.devices[static_cast<std::size_t>(sensor_of[i])];
-              return hand_built_actuator(shape, clock, g, static_cast<int>(i), sensor_of[i],
-                                         s.max - s.min, tracker);
-            });
-        in_society(weights);  // the champion below: the search's best
-        std::printf("searched society: fitness %.17g; %s\n", best.fitness, describe(best).c_str());
-        champion.champion.set_fitness(best.fitness);
-        champion.champion.set_generation(found_in);
-      } else {
-        champion.champion.set_fitness(r.fitness);
-      }
-      if (!out_file.empty()) {
-        ihu::write_text_proto(out_file, champion.champion);
-        std::printf("champion: %s\n", out_file.string().c_str());
-      }
-      return 0;
+      HandBuiltRun run{experiment, robot,   shape,      model,      placement,    settings, start,
+                       expert,     clock,   clock_states, period_ticks, in_society, describe, champion,
+                       out_file,   tracker, margin_rad, epochs,     seed,         search};
+      run.search.ticks = start.ticks;
+      return run_hand_built(run);
     }
 
     // the demonstration
