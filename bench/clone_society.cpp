@@ -166,7 +166,6 @@ class Expert {
   }
   // the clocked crawl's goal angles at tick t (NaN where it leaves a device alone)
   void goals(int t, std::vector<double>& out) const { crawl_->goals(t, out); }
-  bool clocked() const { return crawl_ != nullptr; }
   const std::string& what() const { return what_; }
   double cycle_s() const { return cycle_s_; }
   double grow_cycles() const { return grow_cycles_; }

@@ -151,12 +151,15 @@ TEST(ChampionTest, AiboWalkChampionsReproduceTheirFitnessKeepingEveryRule) {
 // The walk's bar (issue 16): every rule kept for the 20 s on the paw switches debounced over 2
 // ticks, every paw stepping at least 5 times and at least 15 mm/s (0.3 m). Each shipped seed was
 // found by CMA-ES over the goals of a hand-built society (clone_society --hand-built --search,
-// docs/walk.md "A hand-built society, then a search") and replays bit for bit.
+// docs/walk.md "A hand-built society, then a search"; the fast one from a 1.2 s crawl) and
+// replays bit for bit.
 TEST(ChampionTest, AiboWalksSearchedFromAHandBuiltSocietyMeetTheBar) {
   for (const char* file :
        {"robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed1.pbtxt",
         "robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed2.pbtxt",
-        "robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed3.pbtxt"}) {
+        "robots/aibo_ers7_soft_paws_interpolated/champions/walk_hand_built_search_seed3.pbtxt",
+        "robots/aibo_ers7_soft_paws_interpolated/champions/"
+        "walk_hand_built_search_fast_seed2.pbtxt"}) {
     SCOPED_TRACE(file);
     const LoadedChampion c =
         load_champion(testing::source_dir() / file, testing::source_dir() / "robots");
