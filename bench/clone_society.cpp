@@ -906,16 +906,8 @@ int run_hand_built(const HandBuiltRun& run) {
   const int ticks = static_cast<int>(start.ticks);
   ihu::esp::Rng rng(seed);
   std::vector<std::vector<double>> weights(n);
-  std::vector<int> sensor_of(n, -1);  // each actuator's joint-angle sensor IHU
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n && robot.devices[i].kind == DeviceKind::kActuator; ++j) {
-      if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
-          robot.spec.device(static_cast<int>(j)).joint() ==
-              robot.spec.device(static_cast<int>(i)).joint()) {
-        sensor_of[i] = static_cast<int>(j);
-      }
-    }
-  }
+  // each actuator's joint-angle sensor IHU
+  const std::vector<int> sensor_of = ihu::scripted::joint_angle_sensors(robot);
   for (std::size_t i = 0; i < n; ++i) {
     const DeviceInfo& d = robot.devices[i];
     if (d.kind != DeviceKind::kSensor) continue;
@@ -949,10 +941,7 @@ int run_hand_built(const HandBuiltRun& run) {
       const double h = s.min + (s.max - s.min) * level +
                        (tracker.own_command ? tracker.step_rad * last[i] : 0.0);
       // at tick 0, with nothing heard yet, it holds (the goal's "on" unit makes it so)
-      c[i] = t == 0                                ? 0
-             : goal[i] - h > tracker.deadband_rad  ? 1
-             : goal[i] - h < -tracker.deadband_rad ? -1
-                                                   : 0;
+      c[i] = t == 0 ? 0 : ihu::scripted::tracked_command(goal[i], h, tracker.deadband_rad);
       if (t < ticks) {
         heard[static_cast<std::size_t>(t)][i] = h;
         said[static_cast<std::size_t>(t)][i] = c[i];

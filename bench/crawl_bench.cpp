@@ -196,16 +196,7 @@ CrawlOutcome run_goals(const ihu::RobotDescription& robot,
   const std::size_t n = robot.devices.size();
   std::vector<double> stand;
   smoothed.goals(0, stand);        // Sony's stand
-  std::vector<int> sensor(n, -1);  // each actuator's joint-angle sensor
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n && robot.devices[i].kind == ihu::DeviceKind::kActuator; ++j) {
-      if (robot.devices[j].type == ihu::schema::Device::JOINT_ANGLE &&
-          robot.spec.device(static_cast<int>(j)).joint() ==
-              robot.spec.device(static_cast<int>(i)).joint()) {
-        sensor[i] = static_cast<int>(j);
-      }
-    }
-  }
+  const std::vector<int> sensor = ihu::scripted::joint_angle_sensors(robot);
   std::vector<double> target(n, 0.0), previous;
   std::vector<int> last(n, 0);
   for (std::size_t i = 0; i < n; ++i) target[i] = std::isnan(stand[i]) ? 0.0 : stand[i];
@@ -226,9 +217,7 @@ CrawlOutcome run_goals(const ihu::RobotDescription& robot,
           s.min +
           (s.max - s.min) * ihu::quantise_sensor(s, previous[static_cast<std::size_t>(sensor[i])]) +
           robot.devices[i].command_step * last[i];
-      commands[i] = g[i] - heard > stepping.deadband_rad    ? 1
-                    : g[i] - heard < -stepping.deadband_rad ? -1
-                                                            : 0;
+      commands[i] = ihu::scripted::tracked_command(g[i], heard, stepping.deadband_rad);
     }
     previous = raw;
     last = commands;

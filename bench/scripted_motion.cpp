@@ -282,6 +282,20 @@ void SmoothedGoals::goals(int t, std::vector<double>& out) const {
   }
 }
 
+std::vector<int> joint_angle_sensors(const RobotDescription& robot) {
+  const std::size_t n = robot.devices.size();
+  std::vector<int> sensor(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n && robot.devices[i].kind == DeviceKind::kActuator; ++j) {
+      if (robot.devices[j].type == schema::Device::JOINT_ANGLE &&
+          robot.spec.device(static_cast<int>(j)).joint() == robot.spec.device(static_cast<int>(i)).joint()) {
+        sensor[i] = static_cast<int>(j);
+      }
+    }
+  }
+  return sensor;
+}
+
 Crawl raw_switch_crawl() {
   Crawl c;
   c.cycle_s = 3.2;

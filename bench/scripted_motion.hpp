@@ -173,6 +173,15 @@ Crawl debounced_crawl();
 // 5 times: 16.1 mm/s, every rule kept for 20 s, lifts lf 11 rf 11 lh 12 rh 13 (docs/walk.md).
 Crawl interpolated_crawl();
 
+// Each actuator's joint-angle sensor (its index in robot.devices), -1 for the other devices.
+std::vector<int> joint_angle_sensors(const RobotDescription& robot);
+
+// A tracker's command: +1 / -1 where the goal is more than `deadband_rad` above / below the
+// angle it hears, else 0 (what bench/clone_society.cpp --hand-built builds into an IHU).
+inline int tracked_command(double goal_rad, double heard_rad, double deadband_rad) {
+  return goal_rad - heard_rad > deadband_rad ? 1 : goal_rad - heard_rad < -deadband_rad ? -1 : 0;
+}
+
 // One command step toward each goal: +1 / -1 where the target is more than 0.025 rad (half
 // the Aibo's step) below / above it, else 0; 0 where the goal is NaN.
 void crawl_commands(const std::vector<double>& goals, const std::vector<double>& targets, std::vector<int>& commands);
