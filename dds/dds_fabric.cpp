@@ -22,6 +22,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/TransportDescriptorInterface.h>
+#include <fastdds/rtps/transport/TransportInterface.h>
 
 #include "dds/serial_executor.hpp"
 #include "dds/translate.hpp"
@@ -124,6 +126,39 @@ void add_security(fdds::DomainParticipantQos& qos, const std::filesystem::path& 
   auto& announce = qos.wire_protocol().builtin.discovery_config.initial_announcements;
   announce.count = 20;
   announce.period = eprosima::fastrtps::Duration_t(0, 150000000);
+}
+
+// Discovery::kLeaf (dds_fabric.hpp): the leaves' announcements go to the common discovery port
+// only and they listen on their own; every other participant announces itself on both. The
+// locators are the ones each of the profile's transports makes by default, on the two ports. A
+// profile that sets its own discovery locators, or a discovery server (ROS_DISCOVERY_SERVER),
+// keeps its own scheme.
+void scope_discovery(fdds::DomainParticipantQos& qos, Discovery discovery, int domain) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (std::getenv("ROS_DISCOVERY_SERVER") != nullptr || !builtin.initialPeersList.empty() ||
+      !builtin.metatrafficMulticastLocatorList.empty() ||
+      !builtin.metatrafficUnicastLocatorList.empty()) {
+    return;
+  }
+  const uint32_t common_port =
+      qos.wire_protocol().port.getMulticastPort(static_cast<uint32_t>(domain));
+  eprosima::fastrtps::rtps::LocatorList_t common, leaves, unicast;
+  for (const auto& descriptor : qos.transport().user_transports) {
+    const std::unique_ptr<eprosima::fastdds::rtps::TransportInterface> transport(
+        descriptor->create_transport());
+    transport->getDefaultMetatrafficMulticastLocators(common, common_port);
+    transport->getDefaultMetatrafficMulticastLocators(leaves, common_port + kLeafPortOffset);
+    transport->getDefaultMetatrafficUnicastLocators(unicast, 0);  // 0: the participant's own port
+  }
+  if (common.empty()) return;  // the builtin transports: left as Fast DDS makes them
+  if (discovery == Discovery::kLeaf) {
+    builtin.metatrafficMulticastLocatorList = leaves;
+    builtin.metatrafficUnicastLocatorList = unicast;
+    builtin.initialPeersList = common;
+  } else {
+    builtin.initialPeersList = common;
+    for (const auto& locator : leaves) builtin.initialPeersList.push_back(locator);
+  }
 }
 
 // What the security plugins refuse is said in the process's log: Fast DDS logs a refused grant
@@ -429,6 +464,7 @@ DdsFabric::DdsFabric(const DdsOptions& options) : impl_(std::make_unique<Impl>()
     throw std::runtime_error(file.string() + ": participant profile '" + profile + "' missing");
   }
   qos.name(options.name);
+  scope_discovery(qos, options.discovery, options.domain);
   if (!options.secure_dir.empty()) {
     add_security(qos, options.secure_dir, options.identity);
     impl_->security_log = std::make_unique<SecurityLog>(options.identity);

@@ -13,6 +13,14 @@
 
 namespace ihu::dds {
 
+// Whom a participant discovers. Discovery is all-to-all by default, and its cost grows with the
+// square of the participants (docs/performance.md, "Start-up"). A leaf (an IHU of the relay
+// wiring, which hears only its bridge and its evolver) is found by every participant but finds
+// only those that are no leaves: it listens for announcements on a multicast port of its own,
+// to which every other participant also announces itself, and announces itself on the common
+// one, where leaves do not listen. So the 31 IHUs of a relay society never discover one another.
+enum class Discovery { kEveryone, kLeaf };
+
 struct DdsOptions {
   int domain = 0;
   std::filesystem::path profiles;          // XML file; empty: default_profiles_file()
@@ -24,6 +32,7 @@ struct DdsOptions {
   // "ihu_<device>"). Empty: no security.
   std::filesystem::path secure_dir;
   std::string identity;
+  Discovery discovery = Discovery::kEveryone;
 };
 
 // $IHU_SECURE, else empty (no security).
@@ -38,6 +47,9 @@ int default_domain();
 // [0, kMaxDomain], and a fabric refuses it as bad input.
 inline constexpr int kMaxDomain = 232;
 inline constexpr int kInvalidDomain = -1;
+// The leaves' multicast port is the domain's discovery port (7400 + 250 x domain) plus this,
+// a port Fast DDS itself leaves unused (it takes +0, +1 and from +10 on).
+inline constexpr uint32_t kLeafPortOffset = 2;
 // $IHU_POOL, else "default".
 std::string default_pool();
 

@@ -123,10 +123,25 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
     }
     if (ready >= count) return;
     if (Clock::now() > deadline) {
+      // what each joined society still lacks: the IHUs and the bridge the evolver has not matched
+      std::string lacking;
+      fabric_.spin_until(
+          [&] {
+            for (const auto& [id, s] : societies_) {
+              if (!s->endpoint || s->ready()) continue;
+              lacking += "; society " + std::to_string(id) + ": chromosome readers of " +
+                         std::to_string(s->endpoint->matched_readers(Topic::kChromosome)) + " of " +
+                         std::to_string(s->manifest.devices.size()) +
+                         " IHUs and the bridge's episode start " +
+                         (s->endpoint->matched_readers(Topic::kEpisodeStart) >= 1 ? "" : "not ") +
+                         "matched";
+            }
+            return true;
+          },
+          std::chrono::milliseconds(0));
       throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
-                               options_.robot + " after " +
-                               std::to_string(timeout.count() / 1000) +
-                               " s (found " + std::to_string(ready) + ")");
+                               options_.robot + " after " + std::to_string(timeout.count() / 1000) +
+                               " s (found " + std::to_string(ready) + lacking + ")");
     }
   }
 }

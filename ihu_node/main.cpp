@@ -44,8 +44,17 @@ int main(int argc, char** argv) {
       throw ihu::InputError(robot.spec_file.string(), "device", "robot has no such device",
                             options.device);
     }
-    ihu::dds::DdsFabric fabric({domain, {}, {}, "ihu_" + options.device, ihu::parse_pool(pool, "--pool"), secure,
-                                "ihu_" + options.device});
+    // a relay IHU hears only its bridge and its evolver: it need not discover the other IHUs
+    const auto discovery = options.wiring == ihu::Wiring::kRelay ? ihu::dds::Discovery::kLeaf
+                                                                 : ihu::dds::Discovery::kEveryone;
+    ihu::dds::DdsFabric fabric({domain,
+                                {},
+                                {},
+                                "ihu_" + options.device,
+                                ihu::parse_pool(pool, "--pool"),
+                                secure,
+                                "ihu_" + options.device,
+                                discovery});
     ihu::IhuApp app(fabric, options);
     std::cout << "ihu_node " << options.device << ": society " << options.society << ", "
               << wiring << " wiring, domain " << domain << std::endl;

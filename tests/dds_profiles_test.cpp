@@ -99,5 +99,34 @@ TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
   EXPECT_EQ(seen_foreign, 0);
 }
 
+// Discovery::kLeaf (a relay IHU): every hub (bridge, evolver, tool) finds a leaf and is found by
+// it, also a hub that starts after it, but two leaves never find each other, so a leaf's
+// writer never matches another leaf's reader of the same topic and partition.
+TEST(DdsProfilesTest, ALeafIsFoundByEveryHubButNeverFindsAnotherLeaf) {
+  const int d = testing::private_domain();
+  DdsFabric hub({d, {}, {}, "hub"});
+  DdsFabric leaf_a({d, {}, {}, "leaf_a", "default", {}, "", Discovery::kLeaf});
+  DdsFabric leaf_b({d, {}, {}, "leaf_b", "default", {}, "", Discovery::kLeaf});
+  const auto nothing = [](const Message&) {};
+  auto writer = leaf_a.open({"writer", 4, {}, {Topic::kOutput}, ""}, nothing);
+  writer->start();
+  auto leaf_reader = leaf_b.open({"leaf reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  leaf_reader->start();
+  auto hub_reader = hub.open({"hub reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  hub_reader->start();
+  ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
+                                std::chrono::milliseconds(10000)));
+  // a hub that joins later is found too
+  DdsFabric late_hub({d, {}, {}, "late hub"});
+  auto late_reader = late_hub.open({"late reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  late_reader->start();
+  ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 2; },
+                                std::chrono::milliseconds(10000)));
+  // and the other leaf never is: past both leaves' initial announcements (5 x 100 ms) and the
+  // first periodic one (3 s), the writer has still only the two hubs' readers
+  leaf_a.spin_until([] { return false; }, std::chrono::milliseconds(3500));
+  EXPECT_EQ(writer->matched_readers(Topic::kOutput), 2);
+}
+
 }  // namespace
 }  // namespace ihu::dds
