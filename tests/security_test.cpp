@@ -37,12 +37,15 @@ using testing::script;
 using testing::ScratchDir;
 
 // makes a society's security directory with the project's script
-void make_security(const std::filesystem::path& out) {
+void make_security(
+    const std::filesystem::path& out, const std::string& robot = "two_wheeled",
+    const std::string& identities = "7 identities (bridge, evolver, operator, 4 IHUs)") {
   std::string text;
-  ASSERT_EQ(testing::run_command({script("secure_society.sh"), "--out", out.string(), "--robot", "two_wheeled"}, text),
+  ASSERT_EQ(testing::run_command(
+                {script("secure_society.sh"), "--out", out.string(), "--robot", robot}, text),
             0)
       << text;
-  ASSERT_NE(text.find("7 identities (bridge, evolver, operator, 4 IHUs)"), std::string::npos) << text;
+  ASSERT_NE(text.find(identities), std::string::npos) << text;
 }
 
 TEST(SecurityTest, TheScriptMakesACaGovernanceAndOneIdentityPerRole) {
@@ -108,6 +111,47 @@ TEST(SecurityTest, AnEvolutionWithSecurityOnGivesTheInProcessChampionByteForByte
   EXPECT_NE(out.find("gen    2/2"), std::string::npos) << out;
   EXPECT_EQ(testing::read_text(run / "champion.pbtxt"), testing::read_text(dir / "inprocess/champion.pbtxt"));
   EXPECT_EQ(testing::read_text(run / "generations.csv"), testing::read_text(dir / "inprocess/generations.csv"));
+}
+
+// The 31-IHU Aibo under DDS-Security. Its relay IHUs authenticate only with the bridge and the
+// evolver (they do not discover one another, docs/architecture.md), so the society completes
+// and an evaluation over it is the in-process one. Before that, all 528 pairs of its 33
+// participants shook hands at once and one was often left stuck (Fast DDS 2.9.1,
+// docs/security.md). One evaluator-side handshake still sticks now and then; `evaluate` then
+// starts again with a fresh participant by itself, and this test tries it three times.
+TEST(SecurityTest, AnAiboSocietyOf31IhusEvaluatesWithSecurityOnAsInProcess) {
+  ScratchDir dir("ihu_security_aibo");
+  make_security(dir / "sec", "aibo_ers7", "34 identities (bridge, evolver, operator, 31 IHUs)");
+  const std::string champion =
+      (testing::source_dir() / "robots/aibo_ers7/champions/stand_seed1.pbtxt").string();
+  const std::string domain = std::to_string(testing::private_domain());
+  std::string alone;
+  ASSERT_EQ(testing::run_command({(testing::bin_dir() / "evolver_node").string(), "evaluate",
+                                  "--inprocess", "--champion", champion, "--duration-s", "1"},
+                                 alone),
+            0)
+      << alone;
+  testing::Child society(
+      {script("society.sh"), "--robot", "aibo_ers7", "--society", "0", "--domain", domain,
+       "--secure", (dir / "sec").string(), "--run-dir", (dir / "run").string()},
+      dir / "society.log");
+  ASSERT_TRUE(testing::wait_for_society(dir / "run", 31, std::chrono::milliseconds(60000)))
+      << testing::read_text(dir / "society.log") << testing::read_text(dir / "run/bridge_s0.log");
+  std::string secure;
+  int status = -1;
+  for (int attempt = 0; attempt < 3 && status != 0; ++attempt) {
+    status = testing::run_command(
+        {(testing::bin_dir() / "evolver_node").string(), "evaluate", "--champion", champion,
+         "--duration-s", "1", "--domain", domain, "--secure", (dir / "sec").string()},
+        secure, std::chrono::milliseconds(120000));
+  }
+  ASSERT_EQ(status, 0) << secure;
+  ASSERT_FALSE(json_field(alone, "trajectory_digest").empty()) << alone;
+  EXPECT_EQ(json_field(secure, "trajectory_digest"), json_field(alone, "trajectory_digest"))
+      << secure;
+  EXPECT_EQ(json_field(secure, "fitness"), json_field(alone, "fitness")) << secure;
+  EXPECT_NE(secure.find("\"mode\":\"dds\""), std::string::npos) << secure;
+  society.stop();
 }
 
 // A participant the society must not let in, writing an emergency stop to every bridge of the
