@@ -128,11 +128,11 @@ void add_security(fdds::DomainParticipantQos& qos, const std::filesystem::path& 
   announce.period = eprosima::fastrtps::Duration_t(0, 150000000);
 }
 
-// Discovery::kLeaf (dds_fabric.hpp): the leaves' announcements go to the common discovery port
-// only and they listen on their own; every other participant announces itself on both. The
-// locators are the ones each of the profile's transports makes by default, on the two ports. A
-// profile that sets its own discovery locators, or a discovery server (ROS_DISCOVERY_SERVER),
-// keeps its own scheme.
+// Discovery (dds_fabric.hpp): the leaves' announcements go to the common discovery port only and
+// they listen on their own; every other participant announces itself on both, and listens on
+// the common one unless it is kByAnswers. The locators are the ones each of the profile's
+// transports makes by default, on the two ports. A profile that sets its own discovery
+// locators, or a discovery server (ROS_DISCOVERY_SERVER), keeps its own scheme.
 void scope_discovery(fdds::DomainParticipantQos& qos, Discovery discovery, int domain) {
   auto& builtin = qos.wire_protocol().builtin;
   if (std::getenv("ROS_DISCOVERY_SERVER") != nullptr || !builtin.initialPeersList.empty() ||
@@ -155,10 +155,12 @@ void scope_discovery(fdds::DomainParticipantQos& qos, Discovery discovery, int d
     builtin.metatrafficMulticastLocatorList = leaves;
     builtin.metatrafficUnicastLocatorList = unicast;
     builtin.initialPeersList = common;
-  } else {
-    builtin.initialPeersList = common;
-    for (const auto& locator : leaves) builtin.initialPeersList.push_back(locator);
+    return;
   }
+  builtin.initialPeersList = common;
+  for (const auto& locator : leaves) builtin.initialPeersList.push_back(locator);
+  // no multicast port: only the unicast one, on which the answers come
+  if (discovery == Discovery::kByAnswers) builtin.metatrafficUnicastLocatorList = unicast;
 }
 
 // What the security plugins refuse is said in the process's log: Fast DDS logs a refused grant

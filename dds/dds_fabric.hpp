@@ -19,7 +19,15 @@ namespace ihu::dds {
 // only those that are no leaves: it listens for announcements on a multicast port of its own,
 // to which every other participant also announces itself, and announces itself on the common
 // one, where leaves do not listen. So the 31 IHUs of a relay society never discover one another.
-enum class Discovery { kEveryone, kLeaf };
+// A participant that finds others *by answers* listens on no multicast port at all: it
+// announces itself to everyone and learns of the others from their answers (a participant
+// answers a new one it hears at once, on its unicast port), and of one that starts after it
+// when that one hears its next periodic announcement (3 s). Its discoveries then all come in on
+// one port, one receive thread: Fast DDS 2.9.1's security plugin races when several threads
+// discover participants at once and leaves a handshake stuck (docs/security.md). Two such
+// participants never find each other, so only one role may be one: the evolver finds
+// societies so under DDS-Security (it needs no other evolver).
+enum class Discovery { kEveryone, kLeaf, kByAnswers };
 
 struct DdsOptions {
   int domain = 0;

@@ -35,8 +35,8 @@ namespace {
 // 2.9.1 sometimes leaves an authentication handshake with one of the society's processes
 // unfinished for good (docs/security.md: it resends on wrong state and never starts over), and
 // an evolver joining a 32-process society has 32 of them. A fresh participant has a fresh GUID
-// and so fresh handshakes with everyone: the same 60 s are spent as three attempts of 20 s,
-// each with a new participant.
+// and so fresh handshakes with everyone: the same 60 s are spent as several attempts, each
+// with a new participant (join_dds_farm).
 struct JoinedFarm {
   std::unique_ptr<dds::DdsFabric> fabric;
   std::unique_ptr<Farm> farm;
@@ -45,23 +45,38 @@ struct JoinedFarm {
 // before it, in one line).
 JoinedFarm join_dds_farm(const dds::DdsOptions& dds_options, const FarmOptions& farm_options, std::size_t count,
                          const std::function<void()>& waiting = {}) {
+  // With security, each attempt is given up once the joined societies have matched nothing
+  // new for a while: 6 s, then 12 s, 18 s... (a busy machine is slow, not stuck), all within
+  // the one discovery timeout.
   const bool secure = !dds_options.secure_dir.empty();
-  const int attempts = secure ? 3 : 1;
+  constexpr int kMaxAttempts = 6;
+  const auto deadline = std::chrono::steady_clock::now() + farm_options.discovery_timeout;
   for (int attempt = 1;; ++attempt) {
     JoinedFarm joined;
-    joined.fabric = std::make_unique<dds::DdsFabric>(dds_options);
+    dds::DdsOptions options = dds_options;
+    // the evolver meets 32 participants at once; under security one receive thread for all of
+    // their discoveries (dds_fabric.hpp, Discovery::kByAnswers)
+    if (secure) options.discovery = dds::Discovery::kByAnswers;
+    joined.fabric = std::make_unique<dds::DdsFabric>(options);
     joined.farm = std::make_unique<Farm>(*joined.fabric, farm_options);
     if (attempt == 1 && waiting) waiting();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
     try {
-      joined.farm->wait_for_societies(count, farm_options.discovery_timeout / attempts);
+      if (!secure) {
+        joined.farm->wait_for_societies(count, farm_options.discovery_timeout);
+      } else {
+        joined.farm->wait_for_societies(count, std::max(left, std::chrono::milliseconds(1)),
+                                        std::chrono::milliseconds(6000) * attempt);
+      }
       return joined;
     } catch (const Stopped&) {
       throw;
     } catch (const std::runtime_error& error) {
-      if (attempt == attempts) throw;
+      if (!secure || attempt == kMaxAttempts || std::chrono::steady_clock::now() >= deadline) throw;
       std::clog << "farm: " << error.what() << "; with DDS-Security a handshake may be stuck "
-                << "(docs/security.md): trying again with a fresh participant (" << attempt + 1 << " of "
-                << attempts << ")" << std::endl;
+                << "(docs/security.md): trying again with a fresh participant (" << attempt + 1
+                << " of at most " << kMaxAttempts << ")" << std::endl;
     }
   }
 }

@@ -77,11 +77,17 @@ void Farm::on_manifest(const Manifest& m) {
   }
 }
 
-void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeout) {
+void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeout,
+                              std::chrono::milliseconds stall) {
   if (timeout.count() <= 0) timeout = options_.discovery_timeout;
   const auto deadline = Clock::now() + timeout;
+  // the readers matched so far in the joined societies, and when that count last grew
+  int matched = 0;
+  auto progress = Clock::now();
   for (;;) {
     std::size_t ready = 0;
+    int now_matched = 0;
+    bool joined_unready = false;  // a society whose endpoint is open is not ready yet
     // societies to open, and their manifests as they were: the map and the manifests change
     // on DDS threads (heartbeats), so they are read only inside spin_until
     struct Joining {
@@ -93,10 +99,17 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
     fabric_.spin_until(
         [&] {
           ready = 0;
+          now_matched = 0;
+          joined_unready = false;
           to_open.clear();
           for (const auto& [id, s] : societies_) {
             if (s->manifest.complete && !s->endpoint) to_open.push_back({id, s.get(), s->manifest});
             ready += s->ready() ? 1 : 0;
+            if (s->endpoint) {
+              now_matched += s->endpoint->matched_readers(Topic::kChromosome) +
+                             s->endpoint->matched_readers(Topic::kEpisodeStart);
+              joined_unready = joined_unready || !s->ready();
+            }
           }
           return ready >= count || !to_open.empty() || StopOnSignal::requested();
         },
@@ -122,7 +135,12 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
                 << ", host " << m.host << ", " << m.devices.size() << " IHUs) joined" << std::endl;
     }
     if (ready >= count) return;
-    if (Clock::now() > deadline) {
+    if (now_matched > matched || !to_open.empty()) {
+      matched = now_matched;
+      progress = Clock::now();
+    }
+    const bool stalled = stall.count() > 0 && joined_unready && Clock::now() - progress > stall;
+    if (Clock::now() > deadline || stalled) {
       // what each joined society still lacks: the IHUs and the bridge the evolver has not matched
       std::string lacking;
       fabric_.spin_until(
@@ -139,6 +157,12 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
             return true;
           },
           std::chrono::milliseconds(0));
+      if (stalled) {
+        throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
+                                 options_.robot + ": nothing new matched for " +
+                                 std::to_string(stall.count() / 1000) + " s (found " +
+                                 std::to_string(ready) + lacking + ")");
+      }
       throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
                                options_.robot + " after " + std::to_string(timeout.count() / 1000) +
                                " s (found " + std::to_string(ready) + lacking + ")");

@@ -68,8 +68,12 @@ class Farm {
   ~Farm();
 
   // Waits for `count` complete societies of the robot, at most `timeout` (0: the options'
-  // discovery_timeout); throws std::runtime_error on timeout.
-  void wait_for_societies(std::size_t count, std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
+  // discovery_timeout); throws std::runtime_error on timeout. With `stall` > 0 it also gives up
+  // when the societies that joined have matched no further reader of the evolver for that long
+  // while some are still unmatched (a stuck DDS-Security handshake, docs/security.md).
+  void wait_for_societies(std::size_t count,
+                          std::chrono::milliseconds timeout = std::chrono::milliseconds(0),
+                          std::chrono::milliseconds stall = std::chrono::milliseconds(0));
 
   // Runs every request; result i answers request i. Throws std::runtime_error if no society
   // is left or an episode failed on the bridge.

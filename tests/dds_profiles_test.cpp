@@ -101,7 +101,9 @@ TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
 
 // Discovery::kLeaf (a relay IHU): every hub (bridge, evolver, tool) finds a leaf and is found by
 // it, also a hub that starts after it, but two leaves never find each other, so a leaf's
-// writer never matches another leaf's reader of the same topic and partition.
+// writer never matches another leaf's reader of the same topic and partition. And a
+// Discovery::kByAnswers participant (the secure evolver), deaf to every multicast port, finds
+// the leaf all the same.
 TEST(DdsProfilesTest, ALeafIsFoundByEveryHubButNeverFindsAnotherLeaf) {
   const int d = testing::private_domain();
   DdsFabric hub({d, {}, {}, "hub"});
@@ -126,6 +128,12 @@ TEST(DdsProfilesTest, ALeafIsFoundByEveryHubButNeverFindsAnotherLeaf) {
   // first periodic one (3 s), the writer has still only the two hubs' readers
   leaf_a.spin_until([] { return false; }, std::chrono::milliseconds(3500));
   EXPECT_EQ(writer->matched_readers(Topic::kOutput), 2);
+  // a participant that listens on no multicast port finds the leaf by its answer
+  DdsFabric by_answers({d, {}, {}, "by answers", "default", {}, "", Discovery::kByAnswers});
+  auto answered_reader = by_answers.open({"answered reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  answered_reader->start();
+  ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 3; },
+                                std::chrono::milliseconds(10000)));
 }
 
 }  // namespace

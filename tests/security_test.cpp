@@ -114,11 +114,12 @@ TEST(SecurityTest, AnEvolutionWithSecurityOnGivesTheInProcessChampionByteForByte
 }
 
 // The 31-IHU Aibo under DDS-Security. Its relay IHUs authenticate only with the bridge and the
-// evolver (they do not discover one another, docs/architecture.md), so the society completes
-// and an evaluation over it is the in-process one. Before that, all 528 pairs of its 33
-// participants shook hands at once and one was often left stuck (Fast DDS 2.9.1,
-// docs/security.md). One evaluator-side handshake still sticks now and then; `evaluate` then
-// starts again with a fresh participant by itself, and this test tries it three times.
+// evolver (they do not discover one another, docs/architecture.md), and the evolver takes in
+// its discoveries on one thread, so the society completes and an evaluation over it is the
+// in-process one. Before, all 528 pairs of its 33 participants shook hands at once and one was
+// often left stuck (Fast DDS 2.9.1, docs/security.md). Should one stick all the same,
+// `evaluate` starts again with a fresh participant by itself, and this test tries it three
+// times.
 TEST(SecurityTest, AnAiboSocietyOf31IhusEvaluatesWithSecurityOnAsInProcess) {
   ScratchDir dir("ihu_security_aibo");
   make_security(dir / "sec", "aibo_ers7", "34 identities (bridge, evolver, operator, 31 IHUs)");
