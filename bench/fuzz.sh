@@ -14,11 +14,11 @@ while [ $# -gt 0 ]; do
     --seconds) [ $# -ge 2 ] || { echo "fuzz.sh: --seconds: needs a value" >&2; exit 2; }
                [[ $2 =~ ^[0-9]+$ ]] || { echo "fuzz.sh: --seconds: must be a whole number (value '$2')" >&2; exit 2; }
                seconds=$2; shift 2 ;;
-    robot|experiment|champion|checkpoint|dds) targets+=("$1"); shift ;;
-    *) echo "fuzz.sh: unknown argument '$1' (targets: robot experiment champion checkpoint dds)" >&2; exit 2 ;;
+    robot|experiment|champion|checkpoint|dds|society) targets+=("$1"); shift ;;
+    *) echo "fuzz.sh: unknown argument '$1' (targets: robot experiment champion checkpoint dds society)" >&2; exit 2 ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(robot experiment champion checkpoint dds)
+[ ${#targets[@]} -gt 0 ] || targets=(robot experiment champion checkpoint dds society)
 command -v clang++ >/dev/null || { echo "fuzz.sh: needs clang (apt-get install clang)" >&2; exit 2; }
 build=$root/build-fuzz
 "$root/launch_scripts/bootstrap.sh"

@@ -823,8 +823,9 @@ std::optional<FitnessShaping> fitness_shaping(const schema::Experiment& e,
           credit.lift_cap = c.lift_credit_cap();
           credit.blame_devices.push_back(paw);
           if (const int sensor = angle_sensor_of(robot, joint); sensor >= 0) credit.blame_devices.push_back(sensor);
-          for (const int d : credit.blame_devices) {
-            credit.fault_measurements.push_back("fault_share_" + robot.devices[static_cast<std::size_t>(d)].name);
+          for (const int blamed : credit.blame_devices) {
+            credit.fault_measurements.push_back(
+                "fault_share_" + robot.devices[static_cast<std::size_t>(blamed)].name);
           }
         }
         for (std::size_t k = 0; k < joint_names.size() && paw < 0; ++k) {

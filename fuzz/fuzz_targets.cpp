@@ -11,7 +11,9 @@
 #include "dds/translate.hpp"
 #include "evolver_node/champion.hpp"
 #include "evolver_node/checkpoint.hpp"
+#include "evolver_node/composer.hpp"
 #include "evolver_node/experiment.hpp"
+#include "society/inprocess_bus.hpp"
 #include "society/robot_description.hpp"
 #include "societyPubSubTypes.h"
 
@@ -69,29 +71,85 @@ void checkpoint(std::string_view in) {
 }
 
 template <class Wire, class PubSub>
-void decode(std::string_view in) {
+Message decode(std::string_view in) {
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(in.size()));
   std::copy(in.begin(), in.end(), payload.data);
   payload.length = static_cast<uint32_t>(in.size());
   Wire sample;
   if (!type.deserialize(&payload, &sample)) throw std::invalid_argument("not a sample");
-  const auto message = dds::from_dds(sample);
-  (void)message;
+  return dds::from_dds(sample);
+}
+
+// A sample as the wire brings it: `topic` (modulo 8) in Topic order, `body` its CDR.
+Message decode_sample(uint8_t topic, std::string_view body) {
+  switch (topic % 8) {
+    case 0:
+      return decode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(body);
+    case 1:
+      return decode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(body);
+    case 2:
+      return decode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(body);
+    case 3:
+      return decode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(body);
+    case 4:
+      return decode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(body);
+    case 5:
+      return decode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(body);
+    case 6:
+      return decode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(body);
+    default:
+      return decode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(body);
+  }
 }
 
 void dds_sample(std::string_view in) {
   if (in.empty()) return;
-  const std::string_view body = in.substr(1);
-  switch (static_cast<uint8_t>(in[0]) % 8) {
-    case 0: decode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(body); break;
-    case 1: decode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(body); break;
-    case 2: decode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(body); break;
-    case 3: decode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(body); break;
-    case 4: decode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(body); break;
-    case 5: decode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(body); break;
-    case 6: decode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(body); break;
-    default: decode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(body); break;
+  (void)decode_sample(static_cast<uint8_t>(in[0]), in.substr(1));
+}
+
+// The society target's robot, loaded once: the two-wheeled robot of the source tree.
+const RobotDescription& society_robot() {
+  static const RobotDescription robot = load_robot(source_robots(), "two_wheeled");
+  return robot;
+}
+
+// Deliveries the society may make after each sample: an episode's ticks run only this far
+// (about 400 ticks of the two-wheeled relay society), so a long episode is no hang.
+constexpr uint64_t kDeliveriesPerSample = 4000;
+
+// Decoded samples fed on into a running in-process society (the two-wheeled robot's bridge and
+// 4 IHUs, the code of the DDS processes) by a stranger on its partition that may say every
+// topic. A sample that does not decode is skipped, as the wire drops it; one a node throws on
+// is refused, as a DDS node logs it and goes on (dds/serial_executor.cpp).
+void society(std::string_view in) {
+  InProcessBus bus;
+  evolver::InProcessSociety society(bus, society_robot(), Wiring::kRelay, 0);
+  EndpointSpec spec;
+  spec.name = "stranger";
+  spec.robot = society_robot().name;
+  for (int t = 0; t < kTopicCount; ++t) spec.says.push_back(static_cast<Topic>(t));
+  auto stranger = bus.open(spec, [](const Message&) {});
+  stranger->start();
+  const auto run = [&bus] {
+    const uint64_t until = bus.deliveries() + kDeliveriesPerSample;
+    bus.spin_until([&] { return bus.deliveries() >= until; }, std::chrono::milliseconds(0));
+  };
+  run();  // the society comes up: manifest, readiness
+  for (std::size_t at = 0; at + 3 <= in.size();) {
+    const auto topic = static_cast<uint8_t>(in[at]);
+    const std::size_t length = static_cast<uint8_t>(in[at + 1]) |
+                               static_cast<std::size_t>(static_cast<uint8_t>(in[at + 2])) << 8;
+    const std::string_view body = in.substr(at + 3, length);
+    at += 3 + body.size();
+    Message message;
+    try {
+      message = decode_sample(topic, body);
+    } catch (const std::exception&) {
+      continue;
+    }
+    stranger->send(message);
+    run();
   }
 }
 
@@ -109,7 +167,8 @@ std::string encode(uint8_t topic, const Wire& sample) {
 }  // namespace
 
 const std::vector<std::string>& target_names() {
-  static const std::vector<std::string> names = {"robot", "experiment", "champion", "checkpoint", "dds"};
+  static const std::vector<std::string> names = {"robot",      "experiment", "champion",
+                                                 "checkpoint", "dds",        "society"};
   return names;
 }
 
@@ -121,6 +180,8 @@ int run_target(std::string_view target, const uint8_t* data, std::size_t size) {
     else if (target == "champion") champion(in);
     else if (target == "checkpoint") checkpoint(in);
     else if (target == "dds") dds_sample(in);
+    else if (target == "society")
+      society(in);
     else throw std::logic_error("unknown fuzz target");
   } catch (const std::logic_error& e) {
     if (std::string_view(e.what()) == "unknown fuzz target")
@@ -170,6 +231,41 @@ std::vector<std::string> dds_seed_inputs() {
           encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(5, dds::to_dds(start)),
           encode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(6, dds::to_dds(result)),
           encode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(7, dds::to_dds(stop))};
+}
+
+std::vector<std::string> society_seed_inputs() {
+  // a champion's evaluation as the evolver sends it: one chromosome per IHU, then the episode
+  // (shortened to 40 ticks)
+  const evolver::LoadedChampion c = evolver::load_champion(
+      source_robots() / "two_wheeled/champions/avoid_seed2.pbtxt", source_robots());
+  EpisodeStart episode = evolver::default_episode(c.champion.experiment(), c.robot);
+  episode.evaluation = 7;
+  episode.ticks = 40;
+  const evolver::EvaluationRequest request = evolver::champion_request(c, episode);
+  const auto framed = [](const std::string& sample) {
+    // [topic][length, 2 bytes little-endian][CDR]
+    const std::size_t n = sample.size() - 1;
+    return sample.substr(0, 1) + static_cast<char>(n & 0xff) + static_cast<char>(n >> 8) +
+           sample.substr(1);
+  };
+  std::string evaluation;
+  for (std::size_t d = 0; d < request.weights.size(); ++d) {
+    ChromosomePush push;
+    push.evaluation = 7;
+    push.device = static_cast<uint16_t>(d);
+    push.kind = request.kind;
+    push.hidden = request.hidden[d];
+    push.weights = request.weights[d];
+    evaluation += framed(
+        encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(3, dds::to_dds(push)));
+  }
+  evaluation += framed(encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(
+      5, dds::to_dds(request.episode)));
+  // the same, with a stranger's frame, output, stop and result in the middle of the episode
+  std::string mixed = evaluation;
+  const std::vector<std::string> others = dds_seed_inputs();
+  for (int topic : {1, 2, 7, 6}) mixed += framed(others[static_cast<std::size_t>(topic)]);
+  return {evaluation, mixed};
 }
 
 }  // namespace ihu::fuzz

@@ -9,6 +9,9 @@
 //   dds         byte 0 picks a topic (idl/society.idl, in Topic order), the rest is its CDR
 //               sample as it arrives from the wire (encapsulation header first), decoded and
 //               turned into the society's message (dds/translate.hpp)
+//   society     samples as the dds target decodes them, each framed as [topic byte][length,
+//               2 bytes little-endian][CDR], fed on into a running in-process society of the
+//               two-wheeled robot (bridge and 4 IHUs) by a stranger who may say every topic
 // A target may refuse its input (any std::exception, as the binaries report it: one line);
 // what it must not do is crash, trip a sanitizer or hang. Two drivers run them: libFuzzer
 // (fuzz/libfuzzer_main.cpp, built with clang by bench/fuzz.sh) and fuzz_replay (the project's
@@ -28,5 +31,8 @@ const std::vector<std::string>& target_names();
 int run_target(std::string_view target, const uint8_t* data, std::size_t size);
 // For the dds target's seeds: one valid sample of every topic, as run_target wants it.
 std::vector<std::string> dds_seed_inputs();
+// For the society target's seeds: a champion's evaluation as the evolver sends it, and the
+// same with a stranger's samples in the middle of its episode.
+std::vector<std::string> society_seed_inputs();
 
 }  // namespace ihu::fuzz

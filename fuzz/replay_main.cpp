@@ -3,6 +3,7 @@
 // of two seeds), drawn from --seed, so a test reruns exactly the same inputs every time.
 //   fuzz_replay --target T --corpus DIR [--mutations N] [--seed S]
 //   fuzz_replay --write-dds-seeds DIR    (the dds target's seed corpus)
+//   fuzz_replay --write-society-seeds DIR    (the society target's)
 // Prints "fuzz_replay: T: K seeds and N mutations (R refused), no crash"; exits 1 if a seed is
 // refused (the target would test nothing); a crash is the process's own death.
 #include <filesystem>
@@ -63,14 +64,16 @@ int main(int argc, char** argv) {
   CLI::App cli{"Runs a fuzz target on its seed corpus and a fixed set of mutations (no libFuzzer)"};
   ihu::add_version_flag(cli);
   std::string target;
-  std::filesystem::path corpus, write_dds;
+  std::filesystem::path corpus, write_dds, write_society;
   int mutations = 1000;
   uint64_t seed = 1;
-  cli.add_option("--target", target, "robot, experiment, champion, checkpoint or dds");
+  cli.add_option("--target", target, "robot, experiment, champion, checkpoint, dds or society");
   cli.add_option("--corpus", corpus, "the seed corpus folder");
   cli.add_option("--mutations", mutations, "mutated inputs after the seeds")->check(CLI::Range(0, 100000000));
   cli.add_option("--seed", seed, "the mutations' seed")->check(ihu::kNonNegativeInteger);
   cli.add_option("--write-dds-seeds", write_dds, "write the dds target's seed corpus into this folder and exit");
+  cli.add_option("--write-society-seeds", write_society,
+                 "write the society target's seed corpus into this folder and exit");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& bad) {
@@ -83,6 +86,17 @@ int main(int argc, char** argv) {
       std::ofstream(write_dds / ("topic" + std::to_string(n++) + ".bin"), std::ios::binary) << s;
     }
     std::cout << "fuzz_replay: " << n << " dds seeds in " << write_dds.string() << std::endl;
+    return 0;
+  }
+  if (!write_society.empty()) {
+    std::filesystem::create_directories(write_society);
+    int n = 0;
+    for (const std::string& s : ihu::fuzz::society_seed_inputs()) {
+      std::ofstream(write_society / ("evaluation" + std::to_string(n++) + ".bin"), std::ios::binary)
+          << s;
+    }
+    std::cout << "fuzz_replay: " << n << " society seeds in " << write_society.string()
+              << std::endl;
     return 0;
   }
   bool known = false;

@@ -60,10 +60,12 @@ ihu_add_test(ros2_naming_test SOURCES ros2_naming_test.cpp LIBS ihu::society ihu
 # DDS-Security: a secure society's champion, and strangers refused (launch_scripts/secure_society.sh, openssl).
 ihu_add_test(security_test SOURCES security_test.cpp LIBS ihu::society ihu::dds ihu::dds_types fastrtps TIMEOUT 400)
 # Fuzz targets, replayed: each one's seed corpus (fuzz/corpus/) and a fixed set of mutations.
-foreach(target robot experiment champion checkpoint dds)
+foreach(target robot experiment champion checkpoint dds society)
   set(mutations 10000)
   if(target STREQUAL "dds")
     set(mutations 200000)
+  elseif(target STREQUAL "society")
+    set(mutations 5000)
   endif()
   add_test(NAME FuzzTest.${target}
            COMMAND ${PROJECT_BINARY_DIR}/bin/fuzz_replay --target ${target}

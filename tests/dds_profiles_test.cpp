@@ -17,6 +17,27 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+// A participant on `domain` named `name`, with the default profiles and pool.
+DdsOptions participant(int domain, const std::string& name,
+                       Discovery discovery = Discovery::kEveryone) {
+  DdsOptions o;
+  o.domain = domain;
+  o.name = name;
+  o.discovery = discovery;
+  return o;
+}
+
+// An endpoint of society `society` that hears and says the given topics.
+EndpointSpec endpoint(const std::string& name, uint32_t society, std::vector<Topic> hears,
+                      std::vector<Topic> says) {
+  EndpointSpec e;
+  e.name = name;
+  e.society = society;
+  e.hears = std::move(hears);
+  e.says = std::move(says);
+  return e;
+}
+
 TEST(DdsProfilesTest, TheXmlSetsReliabilityDurabilityHistoryAndTransports) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   ASSERT_EQ(factory->load_XML_profiles_file(default_profiles_file().string()), ReturnCode_t::RETCODE_OK);
@@ -67,18 +88,18 @@ TEST(DdsProfilesTest, TheXmlSetsReliabilityDurabilityHistoryAndTransports) {
 }
 
 TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
-  DdsFabric a({testing::private_domain(), {}, {}, "a"});
-  DdsFabric b({testing::private_domain(), {}, {}, "b"});
+  DdsFabric a(participant(testing::private_domain(), "a"));
+  DdsFabric b(participant(testing::private_domain(), "b"));
   int heard = 0, foreign = 0;
-  auto reader = b.open({"reader", 4, {Topic::kOutput}, {}, ""}, [&](const Message& m) {
+  auto reader = b.open(endpoint("reader", 4, {Topic::kOutput}, {}), [&](const Message& m) {
     const auto& o = std::get<IhuOutput>(m);
     heard += o.value == 0.25 ? 1 : 0;
     foreign += o.value == 0.75 ? 1 : 0;
   });
   reader->start();
-  auto writer = a.open({"writer", 4, {}, {Topic::kOutput}, ""}, [](const Message&) {});
+  auto writer = a.open(endpoint("writer", 4, {}, {Topic::kOutput}), [](const Message&) {});
   writer->start();
-  auto other = a.open({"other", 5, {}, {Topic::kOutput}, ""}, [](const Message&) {});
+  auto other = a.open(endpoint("other", 5, {}, {Topic::kOutput}), [](const Message&) {});
   other->start();
   ASSERT_TRUE(a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
                            std::chrono::milliseconds(10000)));
@@ -106,21 +127,21 @@ TEST(DdsProfilesTest, TwoFabricsTalkOnAPrivateDomain) {
 // the leaf all the same.
 TEST(DdsProfilesTest, ALeafIsFoundByEveryHubButNeverFindsAnotherLeaf) {
   const int d = testing::private_domain();
-  DdsFabric hub({d, {}, {}, "hub"});
-  DdsFabric leaf_a({d, {}, {}, "leaf_a", "default", {}, "", Discovery::kLeaf});
-  DdsFabric leaf_b({d, {}, {}, "leaf_b", "default", {}, "", Discovery::kLeaf});
+  DdsFabric hub(participant(d, "hub"));
+  DdsFabric leaf_a(participant(d, "leaf_a", Discovery::kLeaf));
+  DdsFabric leaf_b(participant(d, "leaf_b", Discovery::kLeaf));
   const auto nothing = [](const Message&) {};
-  auto writer = leaf_a.open({"writer", 4, {}, {Topic::kOutput}, ""}, nothing);
+  auto writer = leaf_a.open(endpoint("writer", 4, {}, {Topic::kOutput}), nothing);
   writer->start();
-  auto leaf_reader = leaf_b.open({"leaf reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  auto leaf_reader = leaf_b.open(endpoint("leaf reader", 4, {Topic::kOutput}, {}), nothing);
   leaf_reader->start();
-  auto hub_reader = hub.open({"hub reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  auto hub_reader = hub.open(endpoint("hub reader", 4, {Topic::kOutput}, {}), nothing);
   hub_reader->start();
   ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 1; },
                                 std::chrono::milliseconds(10000)));
   // a hub that joins later is found too
-  DdsFabric late_hub({d, {}, {}, "late hub"});
-  auto late_reader = late_hub.open({"late reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  DdsFabric late_hub(participant(d, "late hub"));
+  auto late_reader = late_hub.open(endpoint("late reader", 4, {Topic::kOutput}, {}), nothing);
   late_reader->start();
   ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 2; },
                                 std::chrono::milliseconds(10000)));
@@ -129,8 +150,9 @@ TEST(DdsProfilesTest, ALeafIsFoundByEveryHubButNeverFindsAnotherLeaf) {
   leaf_a.spin_until([] { return false; }, std::chrono::milliseconds(3500));
   EXPECT_EQ(writer->matched_readers(Topic::kOutput), 2);
   // a participant that listens on no multicast port finds the leaf by its answer
-  DdsFabric by_answers({d, {}, {}, "by answers", "default", {}, "", Discovery::kByAnswers});
-  auto answered_reader = by_answers.open({"answered reader", 4, {Topic::kOutput}, {}, ""}, nothing);
+  DdsFabric by_answers(participant(d, "by answers", Discovery::kByAnswers));
+  auto answered_reader =
+      by_answers.open(endpoint("answered reader", 4, {Topic::kOutput}, {}), nothing);
   answered_reader->start();
   ASSERT_TRUE(leaf_a.spin_until([&] { return writer->matched_readers(Topic::kOutput) == 3; },
                                 std::chrono::milliseconds(10000)));

@@ -29,7 +29,10 @@ TEST(InProcessWorkersTest, TwoAndThreeWorkersEvolveTheRunOneWorkerEvolves) {
       InProcessWorkers evaluator(robot, Wiring::kRelay, workers);
       EXPECT_EQ(evaluator.workers(), workers);
       std::ostringstream log;
-      const EvolutionSummary summary = evolve(e, robot, evaluator, {run_dir, &log});
+      EvolutionOptions options;
+      options.run_dir = run_dir;
+      options.progress = &log;
+      const EvolutionSummary summary = evolve(e, robot, evaluator, options);
       EXPECT_EQ(summary.generations, 3) << log.str();
       EXPECT_GE(summary.evaluations, 3u * 8u) << log.str();  // 8 trials a generation, and any extras
       return std::make_pair(run_dir, summary.evaluations);

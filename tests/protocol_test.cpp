@@ -168,7 +168,7 @@ TEST(ProtocolTest, AChromosomeOfTheWrongShapeIsRejected) {
   Fixture f;
   InProcessBus bus;
   evolver::InProcessSociety society(bus, f.robot, Wiring::kRelay, 0);
-  EndpointSpec spec{"evolver", 0, {}, {Topic::kChromosome}, ""};
+  EndpointSpec spec{"evolver", 0, {}, {Topic::kChromosome}, "", ""};
   auto endpoint = bus.open(spec, [](const Message&) {});
   endpoint->start();
   ChromosomePush push{0, 5, 1, NetworkKind::kFeedForward, 8, std::vector<double>(47, 0.0)};
@@ -201,7 +201,8 @@ EpisodeResult run_lossy(const Fixture& f, Wiring wiring,
   InProcessBus bus;
   evolver::InProcessSociety society(bus, f.robot, wiring, 0);
   std::optional<EpisodeResult> result;
-  EndpointSpec spec{"evolver", 0, {Topic::kEpisodeResult}, {Topic::kChromosome, Topic::kEpisodeStart}, ""};
+  EndpointSpec spec{
+      "evolver", 0, {Topic::kEpisodeResult}, {Topic::kChromosome, Topic::kEpisodeStart}, "", ""};
   auto evolver = bus.open(spec, [&](const Message& m) { result = std::get<EpisodeResult>(m); });
   evolver->start();
   bus.spin_until([] { return false; }, std::chrono::milliseconds(0));  // start-up
