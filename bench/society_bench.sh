@@ -66,14 +66,24 @@ evaluations() {
   awk -F, 'NR == 2 { printf "%.2f (%d episodes in %.2f s)", $4, $3, $2 }' "$work/evo/timing.csv"
 }
 
-echo "robot $robot, champion $champion, control period $period s${substeps:+, substeps ${substeps[1]}}, episodes of $short_s s and $long_s s, DDS-Security ${IHU_SECURE:+on ($IHU_SECURE)}${IHU_SECURE:-off}"
+echo "robot $robot, champion $champion, control period $period s${substeps:+, substeps ${substeps[1]}}, episodes of $short_s s and $long_s s, DDS-Security $([ -n "${IHU_SECURE:-}" ] && echo "on ($IHU_SECURE)" || echo off)"
 echo "in-process relay: $(rate --inprocess --wiring relay) ticks/s"
 echo "in-process mesh:  $(rate --inprocess --wiring mesh) ticks/s"
 echo "in-process: $(evaluations --inprocess) evaluations/s (1 worker, the experiment's wiring and substeps)"
+status=0
 for wiring in relay mesh; do
   t0=$(now)
   ihu_start_society "$robot" 0 "$wiring" "$domain" "$work" 2>/dev/null
-  "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$period" --domain "$domain" >/dev/null 2>&1
+  if ! "$IHU_BIN/evolver_node" evaluate --champion "$champion" --duration-s "$period" --domain "$domain" \
+       >/dev/null 2>"$work/startup.err"; then
+    # say why, and go on with the next wiring (a secure mesh society may never complete:
+    # docs/security.md)
+    echo "dds $wiring: no figures: the 1-tick evaluate failed: $(tail -n 1 "$work/startup.err")"
+    status=1
+    ihu_stop_children
+    domain=$((domain + 1))
+    continue
+  fi
   t1=$(now)
   echo "dds $wiring: start-up to first tick (spawn of $((${#IHU_CHILDREN[@]})) processes + evolver until a 1-tick result) $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s"
   echo "dds $wiring: $(rate --domain "$domain") ticks/s"
@@ -90,3 +100,4 @@ for wiring in relay mesh; do
   ihu_stop_children
   domain=$((domain + 1))
 done
+exit $status

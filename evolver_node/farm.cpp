@@ -157,15 +157,15 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
             return true;
           },
           std::chrono::milliseconds(0));
+      if (societies_.empty()) lacking = "; no society's manifest heard";
+      const std::string found = std::to_string(ready) + " of " + std::to_string(count) +
+                                " complete societies of robot " + options_.robot;
       if (stalled) {
-        throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
-                                 options_.robot + ": nothing new matched for " +
-                                 std::to_string(stall.count() / 1000) + " s (found " +
-                                 std::to_string(ready) + lacking + ")");
+        throw std::runtime_error(found + ": nothing new matched for " +
+                                 std::to_string(stall.count() / 1000) + " s" + lacking);
       }
-      throw std::runtime_error("no " + std::to_string(count) + " complete societies of robot " +
-                               options_.robot + " after " + std::to_string(timeout.count() / 1000) +
-                               " s (found " + std::to_string(ready) + lacking + ")");
+      throw std::runtime_error(found + " after " + std::to_string(timeout.count() / 1000) + " s" +
+                               lacking);
     }
   }
 }
