@@ -145,6 +145,7 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
       std::string lacking;
       fabric_.spin_until(
           [&] {
+            if (societies_.empty()) lacking = "; no society's manifest heard";
             for (const auto& [id, s] : societies_) {
               if (!s->endpoint || s->ready()) continue;
               lacking += "; society " + std::to_string(id) + ": chromosome readers of " +
@@ -157,7 +158,6 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
             return true;
           },
           std::chrono::milliseconds(0));
-      if (societies_.empty()) lacking = "; no society's manifest heard";
       const std::string found = std::to_string(ready) + " of " + std::to_string(count) +
                                 " complete societies of robot " + options_.robot;
       if (stalled) {
@@ -170,6 +170,22 @@ void Farm::wait_for_societies(std::size_t count, std::chrono::milliseconds timeo
   }
 }
 
+std::vector<ChromosomePush> chromosome_pushes(const EvaluationRequest& request, uint32_t society,
+                                              uint64_t evaluation) {
+  std::vector<ChromosomePush> pushes;
+  for (std::size_t d = 0; d < request.weights.size(); ++d) {
+    ChromosomePush push;
+    push.society = society;
+    push.evaluation = evaluation;
+    push.device = static_cast<uint16_t>(d);
+    push.kind = request.kind;
+    push.hidden = request.hidden[d];
+    push.weights = request.weights[d];
+    pushes.push_back(std::move(push));
+  }
+  return pushes;
+}
+
 void Farm::dispatch() {
   for (auto& [id, s] : societies_) {
     if (pending_.empty()) return;
@@ -178,16 +194,8 @@ void Farm::dispatch() {
     pending_.erase(pending_.begin());
     const EvaluationRequest& request = (*batch_)[index];
     const uint64_t evaluation = next_evaluation_++;
-    for (std::size_t d = 0; d < request.weights.size(); ++d) {
-      ChromosomePush push;
-      push.society = id;
-      push.evaluation = evaluation;
-      push.device = static_cast<uint16_t>(d);
-      push.kind = request.kind;
-      push.hidden = request.hidden[d];
-      push.weights = request.weights[d];
+    for (const ChromosomePush& push : chromosome_pushes(request, id, evaluation))
       s->endpoint->send(push);
-    }
     EpisodeStart start = request.episode;
     start.society = id;
     start.evaluation = evaluation;

@@ -31,6 +31,11 @@ struct EvaluationRequest {
   EpisodeStart episode;                      // society and evaluation are filled by the farm
 };
 
+// The chromosome pushes that send `request` to society `society` as evaluation `evaluation`,
+// one per device, in device order (then its EpisodeStart follows).
+std::vector<ChromosomePush> chromosome_pushes(const EvaluationRequest& request, uint32_t society,
+                                              uint64_t evaluation);
+
 struct FarmOptions {
   std::string robot;
   // how long to wait for the societies at start-up, and for one to come back when none is left

@@ -13,6 +13,7 @@
 #include "evolver_node/checkpoint.hpp"
 #include "evolver_node/composer.hpp"
 #include "evolver_node/experiment.hpp"
+#include "evolver_node/farm.hpp"
 #include "society/inprocess_bus.hpp"
 #include "society/robot_description.hpp"
 #include "societyPubSubTypes.h"
@@ -81,26 +82,27 @@ Message decode(std::string_view in) {
   return dds::from_dds(sample);
 }
 
-// A sample as the wire brings it: `topic` (modulo 8) in Topic order, `body` its CDR.
+// A sample as the wire brings it: `topic` (modulo kTopicCount) in Topic order, `body` its CDR.
 Message decode_sample(uint8_t topic, std::string_view body) {
-  switch (topic % 8) {
-    case 0:
+  switch (static_cast<Topic>(topic % kTopicCount)) {
+    case Topic::kManifest:
       return decode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(body);
-    case 1:
+    case Topic::kFrame:
       return decode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(body);
-    case 2:
+    case Topic::kOutput:
       return decode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(body);
-    case 3:
+    case Topic::kChromosome:
       return decode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(body);
-    case 4:
+    case Topic::kReady:
       return decode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(body);
-    case 5:
+    case Topic::kEpisodeStart:
       return decode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(body);
-    case 6:
+    case Topic::kEpisodeResult:
       return decode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(body);
-    default:
-      return decode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(body);
+    case Topic::kEmergencyStop:
+      break;
   }
+  return decode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(body);
 }
 
 void dds_sample(std::string_view in) {
@@ -120,8 +122,9 @@ constexpr uint64_t kDeliveriesPerSample = 4000;
 
 // Decoded samples fed on into a running in-process society (the two-wheeled robot's bridge and
 // 4 IHUs, the code of the DDS processes) by a stranger on its partition that may say every
-// topic. A sample that does not decode is skipped, as the wire drops it; one a node throws on
-// is refused, as a DDS node logs it and goes on (dds/serial_executor.cpp).
+// topic. A sample that does not decode is skipped, as the wire drops it; the nodes refuse a bad
+// one by counting it (rejected, stale) and go on. Should a node throw, the input ends there as
+// refused (run_target).
 void society(std::string_view in) {
   InProcessBus bus;
   evolver::InProcessSociety society(bus, society_robot(), Wiring::kRelay, 0);
@@ -154,7 +157,7 @@ void society(std::string_view in) {
 }
 
 template <class Wire, class PubSub>
-std::string encode(uint8_t topic, const Wire& sample) {
+std::string encode(Topic topic, const Wire& sample) {
   PubSub type;
   Wire copy = sample;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
@@ -223,14 +226,21 @@ std::vector<std::string> dds_seed_inputs() {
   EmergencyStop stop;
   stop.source = "fuzz";
   stop.reason = "seed";
-  return {encode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(0, dds::to_dds(manifest)),
-          encode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(1, dds::to_dds(frame)),
-          encode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(2, dds::to_dds(output)),
-          encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(3, dds::to_dds(push)),
-          encode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(4, dds::to_dds(ready)),
-          encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(5, dds::to_dds(start)),
-          encode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(6, dds::to_dds(result)),
-          encode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(7, dds::to_dds(stop))};
+  return {
+      encode<ihu_dds::Manifest, ihu_dds::ManifestPubSubType>(Topic::kManifest,
+                                                             dds::to_dds(manifest)),
+      encode<ihu_dds::SensorFrame, ihu_dds::SensorFramePubSubType>(Topic::kFrame,
+                                                                   dds::to_dds(frame)),
+      encode<ihu_dds::IhuOutput, ihu_dds::IhuOutputPubSubType>(Topic::kOutput, dds::to_dds(output)),
+      encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(Topic::kChromosome,
+                                                                         dds::to_dds(push)),
+      encode<ihu_dds::IhuReady, ihu_dds::IhuReadyPubSubType>(Topic::kReady, dds::to_dds(ready)),
+      encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(Topic::kEpisodeStart,
+                                                                     dds::to_dds(start)),
+      encode<ihu_dds::EpisodeResult, ihu_dds::EpisodeResultPubSubType>(Topic::kEpisodeResult,
+                                                                       dds::to_dds(result)),
+      encode<ihu_dds::EmergencyStop, ihu_dds::EmergencyStopPubSubType>(Topic::kEmergencyStop,
+                                                                       dds::to_dds(stop))};
 }
 
 std::vector<std::string> society_seed_inputs() {
@@ -249,22 +259,19 @@ std::vector<std::string> society_seed_inputs() {
            sample.substr(1);
   };
   std::string evaluation;
-  for (std::size_t d = 0; d < request.weights.size(); ++d) {
-    ChromosomePush push;
-    push.evaluation = 7;
-    push.device = static_cast<uint16_t>(d);
-    push.kind = request.kind;
-    push.hidden = request.hidden[d];
-    push.weights = request.weights[d];
-    evaluation += framed(
-        encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(3, dds::to_dds(push)));
+  for (const ChromosomePush& push : evolver::chromosome_pushes(request, 0, episode.evaluation)) {
+    evaluation += framed(encode<ihu_dds::ChromosomePush, ihu_dds::ChromosomePushPubSubType>(
+        Topic::kChromosome, dds::to_dds(push)));
   }
   evaluation += framed(encode<ihu_dds::EpisodeStart, ihu_dds::EpisodeStartPubSubType>(
-      5, dds::to_dds(request.episode)));
+      Topic::kEpisodeStart, dds::to_dds(request.episode)));
   // the same, with a stranger's frame, output, stop and result in the middle of the episode
   std::string mixed = evaluation;
   const std::vector<std::string> others = dds_seed_inputs();
-  for (int topic : {1, 2, 7, 6}) mixed += framed(others[static_cast<std::size_t>(topic)]);
+  for (Topic topic :
+       {Topic::kFrame, Topic::kOutput, Topic::kEmergencyStop, Topic::kEpisodeResult}) {
+    mixed += framed(others[static_cast<std::size_t>(topic)]);
+  }
   return {evaluation, mixed};
 }
 
